@@ -1,0 +1,28 @@
+# Two commands do all set-up: `make demo` (the main job) and `make test` (the suite).
+# Both create .venv when it is missing, install the project into it once, and reuse it after.
+VENV ?= .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.heli-installed
+OUT ?= runs/example1
+
+.PHONY: demo test lint venv clean bench
+
+$(STAMP): pyproject.toml tools/bootstrap.sh
+	bash tools/bootstrap.sh "$(VENV)"
+
+venv: $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/heli demo --out $(OUT)
+
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+
+bench: $(STAMP)
+	$(PY) tools/bench_all.py
+
+clean:
+	rm -rf build install log runs .pytest_cache

@@ -1,0 +1,1 @@
+"""Constrained MPC, estimator and closed-loop study (pure core) and the MPC node (node.py)."""

@@ -1,0 +1,1 @@
+"""Piecewise-constant attitude references (pure core) and the reference node (node.py)."""

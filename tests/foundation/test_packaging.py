@@ -1,0 +1,79 @@
+"""The four packages build as ROS 2 ament_python packages and install for pip users."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGES = {
+    "heli_msgs_py": ["heli"],
+    "heli_plant_node": ["heli_plant_node"],
+    "heli_reference_node": ["heli_reference_node"],
+    "heli_mpc_node": ["heli_mpc_node"],
+}
+
+
+def test_heli_help_lists_subcommands() -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "heli_msgs_py.cli", "--help"],
+        capture_output=True, text=True, check=True,
+    ).stdout
+    assert "usage: heli" in out
+    from heli_msgs_py.cli import available
+
+    for name in available():
+        assert name in out
+
+
+def test_console_scripts_installed() -> None:
+    bindir = Path(sys.executable).parent
+    for exe in ["heli", "heli_plant_node", "heli_reference_node", "heli_mpc_node"]:
+        assert (bindir / exe).exists(), f"{exe} missing from {bindir}"
+
+
+def test_colcon_builds_all_four_and_ros2_run_finds_executables(tmp_path: Path) -> None:
+    colcon = Path(sys.executable).parent / "colcon"
+    if not colcon.exists():
+        pytest.skip("colcon-common-extensions not installed (test extra)")
+    ws = tmp_path / "ws"
+    src = ws / "src"
+    src.mkdir(parents=True)
+    for pkg in PACKAGES:
+        ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", "build")
+        shutil.copytree(ROOT / pkg, src / pkg, ignore=ignore)
+    env = dict(os.environ)
+    env["PATH"] = f"{Path(sys.executable).parent}:{env.get('PATH', '')}"
+    proc = subprocess.run(
+        [str(colcon), "build", "--base-paths", "src", "--event-handlers", "console_direct-"],
+        cwd=ws, env=env, capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    install = ws / "install"
+    # Resolve executables exactly as `ros2 run` does: the package prefix from the ament index,
+    # then lib/<package>/<executable>.
+    code = (
+        "import sys, os\n"
+        "from ament_index_python.packages import get_package_prefix\n"
+        "for pkg_exe in sys.argv[1:]:\n"
+        "    pkg, exe = pkg_exe.split(':')\n"
+        "    path = os.path.join(get_package_prefix(pkg), 'lib', pkg, exe)\n"
+        "    assert os.access(path, os.X_OK), path\n"
+        "    print(path)\n"
+    )
+    args = [f"{pkg}:{exe}" for pkg, exes in PACKAGES.items() for exe in exes]
+    prefix_path = os.pathsep.join(str(install / pkg) for pkg in PACKAGES)
+    env["AMENT_PREFIX_PATH"] = prefix_path + os.pathsep + env.get("AMENT_PREFIX_PATH", "")
+    found = subprocess.run(
+        [sys.executable, "-c", code, *args], env=env, capture_output=True, text=True, timeout=60
+    )
+    assert found.returncode == 0, found.stderr
+    paths = found.stdout.split()
+    assert len(paths) == len(args)
+    for pkg in PACKAGES:
+        assert any(f"/install/{pkg}/lib/{pkg}/" in p for p in paths)

@@ -47,7 +47,11 @@ fi
 
 extras="test"
 [ "$system_ros" = 0 ] && extras="test,pypi-ros"
-"$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet -e ".[${extras}]"
+# pip's per-index "Location ... is ignored" warnings (site mirror config) are noise here.
+quiet_pip() { "$VENV/bin/python" -m pip "$@" 2>&1 | { grep -v "^WARNING: Location" || true; }; }
+quiet_pip install --quiet --upgrade pip
+quiet_pip install --quiet -e ".[${extras}]"
+"$VENV/bin/python" -c "import heli_msgs_py, numpy, scipy, osqp, mcap" \
+  || { echo "bootstrap: the install did not complete; see the pip output above" >&2; exit 1; }
 touch "$VENV/.heli-installed"
 echo "bootstrap: $VENV ready"

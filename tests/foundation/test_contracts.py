@@ -2,22 +2,18 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
-import yaml
 from heli_plant_node.discretize import zoh
 from heli_plant_node.linear_model import LinearModel
+from heli_plant_node.paper_data import appendix_B, validation_targets
 from heli_plant_node.plant import LinearPlant, NoiseSettings, PlantHarness
 from heli_plant_node.states import STATE_NAMES, index, nondimensional_scale
 from scipy.integrate import solve_ivp
 
 
 def test_state_order_matches_eq38() -> None:
-    targets = yaml.safe_load(
-        (Path(__file__).resolve().parents[3] / "shared/paper/validation_targets.yaml").read_text()
-    )
+    targets = validation_targets()
     paper = [n.removesuffix("_A") for n in targets["state_order"]]
     assert list(STATE_NAMES) == paper
     assert index("beta_c_dot") == 12
@@ -63,3 +59,12 @@ def test_harness_is_deterministic_by_seed() -> None:
     assert np.std(runs[0][:, 0]) > 0
     with pytest.raises(ValueError, match="measurement_std"):
         NoiseSettings(0.0, -1.0)
+
+
+def test_appendix_B_rows_land_on_rate_states() -> None:
+    B = appendix_B("hover_1kt")
+    assert B.shape == (41, 4)
+    # Controls enter the rotor equations on the rate rows only (second-order blade equations).
+    assert np.all(B[9::2] == 0.0)
+    assert B[index("beta_0_dot"), 0] == pytest.approx(0.391)
+    assert B[index("beta3_s_dot"), 2] == pytest.approx(2.56)

@@ -1,0 +1,388 @@
+"""MCAP recorder of a run: the wire bytes of every topic, in a rosbag2 directory ROS 2 tools read.
+
+Run it as its own process (what the launcher does)::
+
+    python -m heli_msgs_py.recorder --out runs/x/bag [--topics /heli/state /my/t:pkg/msg/T ...]
+        [--duration S] [--idle-timeout S] [--custom scenario=example1 ...]
+        [--ros-args -r __node:=rec ...]
+
+``recorder_command(out, topics=None, extra=())`` returns that command as a list for
+``subprocess.Popen``. The process prints one line ``READY <dir>`` on stdout once its subscriptions
+exist, then records until SIGINT (Ctrl-C), SIGTERM or SIGHUP, ``--duration`` seconds, or
+``--idle-timeout`` seconds without a message (after the first one). On any of these it takes the
+messages already delivered, closes the MCAP file (summary, statistics) and writes
+``metadata.yaml``, prints ``CLOSED <dir> <n> messages`` and exits 0. A publisher that dies does not
+disturb it. Exit status 2: bad arguments or an output directory that is not empty.
+
+In-process use (a node you spin yourself)::
+
+    rec = Recorder(node, "runs/x/bag", RUN_TOPICS)   # subscribes raw=True to every topic
+    ...spin...
+    rec.close()                                      # idempotent; rec.counts: topic -> n
+
+The directory holds ``<name>_0.mcap`` and ``metadata.yaml`` (rosbag2 version 9). The MCAP file has
+profile ``ros2``; one schema per type (name ``pkg/msg/Type``, encoding ``ros2msg``, the full message
+definition text from :mod:`heli_msgs_py.msgdefs`); one channel per topic (message encoding
+``cdr``, metadata ``offered_qos_profiles`` and ``topic_type_hash``); messages are the CDR bytes as
+received (raw subscription), log time = receive time, publish time = the publisher's source
+timestamp (ns, from the rmw message info); a Summary with Statistics; a ``rosbag2`` metadata record.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import signal
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import IO, Any
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from heli_msgs_py import msgdefs, qos
+from heli_msgs_py.topics import RUN_TOPICS, TopicError, normalize_type, spec
+
+_LIBRARY = "heli_msgs_py.recorder"
+#: Chunk size: small chunks reach the disk often (a hard kill loses at most one chunk).
+CHUNK_SIZE = 256 * 1024
+
+
+class RecorderError(RuntimeError):
+    """The recording cannot be started (bad topic, existing output, missing message type)."""
+
+
+def parse_topic_arg(text: str) -> tuple[str, str]:
+    """``/heli/state`` (a table topic) or ``/any/topic:pkg/msg/Type`` -> (topic, type)."""
+    if ":" in text:
+        topic, type_name = text.split(":", 1)
+        try:
+            return topic, normalize_type(type_name)
+        except TopicError as err:
+            raise RecorderError(f"--topics {text!r}: {err}") from None
+    try:
+        return text, spec(text).type_name
+    except TopicError as err:
+        raise RecorderError(f"--topics {text!r}: {err}; give other topics as TOPIC:pkg/msg/Type") \
+            from None
+
+
+class BagWriter:
+    """Writes one rosbag2 directory with a single MCAP file (no ROS imports).
+
+    ``add_topic`` registers a channel, ``write`` appends a message, ``close`` finishes the file
+    and writes ``metadata.yaml``.
+    """
+
+    def __init__(self, out_dir: str | Path, custom_data: dict[str, str] | None = None) -> None:
+        self.dir = Path(out_dir)
+        self.custom_data = {str(k): str(v) for k, v in (custom_data or {}).items()}
+        if self.dir.exists() and (not self.dir.is_dir() or any(self.dir.iterdir())):
+            raise RecorderError(
+                f"output {self.dir} exists and is not an empty directory; choose a new --out"
+            )
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.path = self.dir / f"{self.dir.resolve().name}_0.mcap"
+        self._stream: IO[bytes] = open(self.path, "wb")  # noqa: SIM115 (closed in close())
+        self._writer = Writer(self._stream, chunk_size=CHUNK_SIZE, compression=CompressionType.NONE)
+        self._writer.start(profile="ros2", library=_LIBRARY)
+        self._schemas: dict[str, int] = {}
+        self._topics: list[dict[str, Any]] = []
+        self._channels: dict[int, dict[str, Any]] = {}
+        self._first = 2**63 - 1
+        self._last = 0
+        self.closed = False
+
+    def add_topic(
+        self, topic: str, type_name: str, offered: Sequence[qos.QosSpec] | None = None
+    ) -> int:
+        """Register ``topic`` of ``type_name``; returns the channel id for :meth:`write`."""
+        type_name = normalize_type(type_name)
+        if any(t["name"] == topic for t in self._topics):
+            raise RecorderError(f"topic {topic} is listed twice")
+        offered = list(offered) if offered is not None else [qos.spec_for(topic)]
+        if type_name not in self._schemas:
+            try:
+                text = msgdefs.message_definition(type_name)
+            except msgdefs.MsgDefError as err:
+                raise RecorderError(str(err)) from None
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding="ros2msg", data=text.encode()
+            )
+        qos_text = qos.qos_yaml(offered)
+        metadata = {"offered_qos_profiles": qos_text}
+        type_hash = msgdefs.type_hash(type_name) or ""
+        if type_hash:
+            metadata["topic_type_hash"] = type_hash
+        cid = self._writer.register_channel(
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name],
+            metadata=metadata,
+        )
+        entry = {
+            "name": topic, "type": type_name, "qos": [p.rosbag2_dict() for p in offered],
+            "hash": type_hash, "count": 0, "seq": 0,
+        }
+        self._topics.append(entry)
+        self._channels[cid] = entry
+        return cid
+
+    def write(
+        self, channel_id: int, data: bytes, log_ns: int, publish_ns: int | None = None
+    ) -> None:
+        """Append one serialized message (CDR with its encapsulation header) to ``channel_id``."""
+        entry = self._channels[channel_id]
+        entry["seq"] += 1
+        publish_ns = publish_ns or log_ns
+        self._writer.add_message(
+            channel_id=channel_id, log_time=log_ns, data=data, publish_time=publish_ns,
+            sequence=entry["seq"],
+        )
+        entry["count"] += 1
+        self._first = min(self._first, log_ns)
+        self._last = max(self._last, log_ns)
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Messages written per topic."""
+        return {t["name"]: t["count"] for t in self._topics}
+
+    def flush(self) -> None:
+        """Push completed chunks to the disk."""
+        if not self.closed:
+            self._stream.flush()
+
+    def _metadata(self) -> dict[str, Any]:
+        count = sum(t["count"] for t in self._topics)
+        start = self._first if count else 0
+        duration = max(0, self._last - self._first) if count else 0
+        return {
+            "version": 9,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": count,
+            "topics_with_message_count": [
+                {
+                    "topic_metadata": {
+                        "name": t["name"],
+                        "type": t["type"],
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": t["qos"],
+                        "type_description_hash": t["hash"],
+                    },
+                    "message_count": t["count"],
+                }
+                for t in self._topics
+            ],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [self.path.name],
+            "files": [
+                {
+                    "path": self.path.name,
+                    "starting_time": {"nanoseconds_since_epoch": start},
+                    "duration": {"nanoseconds": duration},
+                    "message_count": count,
+                }
+            ],
+            "custom_data": dict(self.custom_data),
+            "ros_distro": "jazzy",
+        }
+
+    def close(self) -> None:
+        """Finish the MCAP file (summary, statistics) and write ``metadata.yaml``. Idempotent."""
+        if self.closed:
+            return
+        self.closed = True
+        info = self._metadata()
+        text = yaml.safe_dump(info, default_flow_style=False, sort_keys=False)
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": text})
+        self._writer.finish()
+        self._stream.close()
+        tmp = self.dir / "metadata.yaml.tmp"
+        tmp.write_text(
+            yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False),
+            encoding="utf-8",
+        )
+        tmp.replace(self.dir / "metadata.yaml")
+
+
+class Recorder:
+    """Raw subscriptions on ``node`` to every ``(topic, type)``, written through a BagWriter."""
+
+    def __init__(
+        self,
+        node: Any,
+        out_dir: str | Path,
+        topics: Iterable[tuple[str, str]] = RUN_TOPICS,
+        depth: int = qos.RECORDER_DEPTH,
+        custom_data: dict[str, str] | None = None,
+    ) -> None:
+        from heli_msgs_py.topics import msg_class
+
+        self.node = node
+        topics = list(topics)
+        classes = []
+        for topic, type_name in topics:
+            try:
+                classes.append(msg_class(type_name))
+            except TopicError as err:
+                raise RecorderError(f"{topic}: {err}") from None
+        self.writer = BagWriter(out_dir, custom_data)
+        self.last_message_time: float | None = None
+        self._subs = []
+        for (topic, type_name), cls in zip(topics, classes):
+            cid = self.writer.add_topic(topic, type_name)
+            self._subs.append(
+                node.create_subscription(
+                    cls, topic, self._callback(cid), qos.recorder_profile(topic, depth), raw=True
+                )
+            )
+
+    def _callback(self, cid: int) -> Any:
+        writer = self.writer
+
+        def on_message(data: bytes, info: Any) -> None:
+            if writer.closed:
+                return
+            recv = int(info.get("received_timestamp") or 0) or time.time_ns()
+            sent = int(info.get("source_timestamp") or 0) or recv
+            writer.write(cid, data, recv, sent)
+            self.last_message_time = time.monotonic()
+
+        return on_message
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Messages recorded per topic."""
+        return self.writer.counts
+
+    @property
+    def path(self) -> Path:
+        """The MCAP file."""
+        return self.writer.path
+
+    def close(self) -> None:
+        """Stop recording (subscriptions destroyed) and close the files. Idempotent."""
+        for sub in self._subs:
+            with contextlib.suppress(Exception):  # the node may already be destroyed
+                self.node.destroy_subscription(sub)
+        self._subs = []
+        self.writer.close()
+
+
+def recorder_command(
+    out: str | Path, topics: Iterable[str] | None = None, extra: Sequence[str] = ()
+) -> list[str]:
+    """The argv that starts a recorder process (see the module docstring)."""
+    cmd = [sys.executable, "-m", "heli_msgs_py.recorder", "--out", str(out)]
+    if topics is not None:
+        cmd += ["--topics", *topics]
+    return cmd + list(extra)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The recorder's command line (ROS arguments after ``--ros-args`` are passed to rclpy)."""
+    parser = argparse.ArgumentParser(
+        prog="heli_recorder", description="Record topics of a run to a rosbag2 MCAP directory."
+    )
+    parser.add_argument("--out", required=True, help="rosbag2 directory to create (must not exist)")
+    parser.add_argument(
+        "--topics", nargs="+", default=None, metavar="TOPIC",
+        help="topics of the stack's table, or TOPIC:pkg/msg/Type (default: every run topic)",
+    )
+    parser.add_argument("--duration", type=float, default=None, help="stop after S seconds")
+    parser.add_argument(
+        "--idle-timeout", type=float, default=None,
+        help="stop S seconds after the last message (counted once a message arrived)",
+    )
+    parser.add_argument(
+        "--custom", nargs="+", default=[], metavar="KEY=VALUE",
+        help="custom_data of metadata.yaml (e.g. scenario=example1, read by `heli mcap plot`)",
+    )
+    parser.add_argument("--node-name", default="heli_recorder")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the recorder process until a stop signal; see the module docstring."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+    from rclpy.utilities import remove_ros_args
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(remove_ros_args(["heli_recorder", *argv])[1:])
+    try:
+        topics = [parse_topic_arg(t) for t in args.topics] if args.topics else list(RUN_TOPICS)
+        bad = [kv for kv in args.custom if "=" not in kv or kv.startswith("=")]
+        if bad:
+            raise RecorderError(f"--custom {' '.join(bad)}: give KEY=VALUE pairs")
+        custom = dict(kv.split("=", 1) for kv in args.custom)
+    except RecorderError as err:
+        print(f"heli_recorder: {err}", file=sys.stderr)
+        return 2
+
+    stop: list[str] = []
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        if not stop:
+            stop.append(signal.Signals(signum).name)
+
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, on_signal)
+
+    rclpy.init(args=["heli_recorder", *argv], signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node(args.node_name)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    recorder: Recorder | None = None
+    try:
+        try:
+            recorder = Recorder(node, args.out, topics, custom_data=custom)
+        except RecorderError as err:
+            print(f"heli_recorder: {err}", file=sys.stderr)
+            return 2
+        print(f"READY {recorder.writer.dir}", flush=True)
+        start = time.monotonic()
+        last_flush = start
+        while not stop:
+            executor.spin_once(timeout_sec=0.05)
+            now = time.monotonic()
+            if args.duration is not None and now - start >= args.duration:
+                stop.append("duration")
+            last = recorder.last_message_time
+            idle = args.idle_timeout
+            if idle is not None and last is not None and now - last >= idle:
+                stop.append("idle")
+            if now - last_flush > 0.5:
+                recorder.writer.flush()
+                last_flush = now
+        # Take what was already delivered to the subscriptions before closing.
+        before, quiet_since = -1, time.monotonic()
+        deadline = quiet_since + 1.0
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+            total = sum(recorder.counts.values())
+            if total != before:
+                before, quiet_since = total, time.monotonic()
+            elif time.monotonic() - quiet_since > 0.1:
+                break
+        return 0
+    finally:
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, signal.SIG_IGN)  # a second signal must not cut the close short
+        if recorder is not None:
+            recorder.close()
+            n = sum(recorder.counts.values())
+            print(f"CLOSED {recorder.writer.dir} {n} messages ({stop[0] if stop else 'error'})",
+                  flush=True)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,122 @@
+"""Topic names and message types of the helicopter MPC stack (the brief's topic table).
+
+API (importable without ROS; message classes are imported only when asked for):
+
+- ``CLOCK, STATE, MEASUREMENT, REFERENCE, COMMAND, DIAGNOSTICS``: topic names.
+- ``TOPICS``: the table as :class:`TopicSpec` records (name, type, rate, qos key, meaning).
+- ``RUN_TOPICS``: ``[(topic, "pkg/msg/Type"), ...]`` -- every topic of a run, what the recorder
+  records by default.
+- ``spec(topic) -> TopicSpec``, ``msg_class("sensor_msgs/msg/JointState") -> the rclpy class``.
+- ``REFERENCE_NAMES``: the entry names of ``/heli/reference`` (``phi, theta, psi``).
+
+Every vector topic is a ``sensor_msgs/JointState`` whose ``name`` holds the entry names and whose
+``position`` holds the values in SI units; ``header.stamp`` is the simulated time t_k of the tick.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+from heli_plant_node.states import INPUT_NAMES, MEASURED, STATE_NAMES
+
+CLOCK = "/clock"
+STATE = "/heli/state"
+MEASUREMENT = "/heli/measurement"
+REFERENCE = "/heli/reference"
+COMMAND = "/heli/command"
+DIAGNOSTICS = "/diagnostics"
+
+JOINT_STATE = "sensor_msgs/msg/JointState"
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+
+#: Reference entries: Euler angle set-points [phi, theta, psi] in rad.
+REFERENCE_NAMES: tuple[str, ...] = ("phi", "theta", "psi")
+
+
+class TopicError(KeyError):
+    """An unknown topic or message type name."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    """One row of the topic table."""
+
+    name: str
+    type_name: str  #: "pkg/msg/Type"
+    rate: str
+    qos: str  #: key into :data:`heli_msgs_py.qos.PROFILES`
+    meaning: str
+    entry_names: tuple[str, ...] = ()  #: JointState ``name`` field, empty for other types
+
+
+TOPICS: tuple[TopicSpec, ...] = (
+    TopicSpec(CLOCK, CLOCK_TYPE, "per tick", "clock", "simulated time"),
+    TopicSpec(
+        STATE, JOINT_STATE, "per tick", "data",
+        "true 41-state, name=STATE_NAMES, position=values (SI)", STATE_NAMES,
+    ),
+    TopicSpec(
+        MEASUREMENT, JOINT_STATE, "per tick", "data", "noisy 9 fuselage states", MEASURED,
+    ),
+    TopicSpec(
+        REFERENCE, JOINT_STATE, "per tick", "data", "[phi, theta, psi] ref, rad", REFERENCE_NAMES,
+    ),
+    TopicSpec(
+        COMMAND, JOINT_STATE, "per tick", "data",
+        "absolute [theta_0, theta_c, theta_s, theta_T], stamp = the measurement it answers",
+        INPUT_NAMES,
+    ),
+    TopicSpec(
+        DIAGNOSTICS, DIAGNOSTIC_ARRAY, "per tick", "data",
+        "per-node status: solve time, status, slack, active constraints, missed deadlines, "
+        "rejected messages",
+    ),
+)
+
+_BY_NAME = {t.name: t for t in TOPICS}
+
+#: Every topic of a run as (topic, type): the recorder's default selection.
+RUN_TOPICS: tuple[tuple[str, str], ...] = tuple((t.name, t.type_name) for t in TOPICS)
+
+
+def spec(topic: str) -> TopicSpec:
+    """The table row of ``topic``; :class:`TopicError` names the known topics otherwise."""
+    try:
+        return _BY_NAME[topic]
+    except KeyError:
+        raise TopicError(
+            f"unknown topic {topic!r}; the stack's topics are {', '.join(_BY_NAME)}"
+        ) from None
+
+
+def split_type(type_name: str) -> tuple[str, str, str]:
+    """``"pkg/msg/Type"`` (or ``"pkg/Type"``) -> ``("pkg", "msg", "Type")``."""
+    parts = type_name.split("/")
+    if len(parts) == 2:
+        parts = [parts[0], "msg", parts[1]]
+    if len(parts) != 3 or not all(parts):
+        raise TopicError(f"message type {type_name!r} is not of the form pkg/msg/Type")
+    return parts[0], parts[1], parts[2]
+
+
+def normalize_type(type_name: str) -> str:
+    """``"pkg/Type"`` or ``"pkg/msg/Type"`` -> ``"pkg/msg/Type"``."""
+    return "/".join(split_type(type_name))
+
+
+def msg_class(type_name: str) -> type:
+    """Import and return the ROS message class of ``"pkg/msg/Type"`` (needs the ROS packages)."""
+    pkg, sub, name = split_type(type_name)
+    try:
+        module = importlib.import_module(f"{pkg}.{sub}")
+        return getattr(module, name)
+    except (ImportError, AttributeError):
+        raise TopicError(
+            f"message type {type_name!r} is not installed (python module {pkg}.{sub} "
+            f"with class {name}); install the ROS package {pkg}"
+        ) from None

@@ -1,0 +1,295 @@
+"""The paper's constrained MPC (eqs. 27-29) condensed into a fixed-structure QP.
+
+Discrete model: exact zero-order hold of the linear model (eq. 26) at Ts = 1 rad of rotor azimuth
+= 1/Omega s (paper, "Constrained MPC": "discretized using a nondimensionalized sampling time of
+1 rad"), via heli_plant_node.discretize.zoh.
+
+Outputs y = [phi, theta, psi, p, q, r] (perturbations): the Euler angles are tracked (eq. 27) and
+constrained, the rates only constrained (eq. 30).  An optional output-disturbance state d (from
+the estimator) adds a constant offset ``D d`` to the predicted outputs (offset-free MPC,
+Maciejowski 2001, sec. 2.6 / Pannocchia & Rawlings 2003).
+
+Prediction (Maciejowski 2001, sec. 2.6), with Delta-u moves over Hu and the input held after:
+
+    u(k+j) = u(k-1) + sum_{l <= min(j, Hu-1)} du(k+l)
+    Y = Psi x + Gamma u(k-1) + Theta dU + (1 (x) D) d,   Y = [y(k+1); ...; y(k+Hp)]
+
+with Phi_i = sum_{j<i} A^j B:  Psi_i = C A^i, Gamma_i = C Phi_i, Theta_{i,l} = C Phi_{i-l} (i > l).
+
+Decision vector z = [du(k); ...; du(k+Hu-1); eps] (eps only with soft output limits).  Cost (eq. 27
+plus the exact slack penalty, see settings.py):  0.5 z' H z + f' z with
+
+    H = 2 (Theta_t' Qbar Theta_t + Rbar) (+ 2 rho_2 on eps),
+    f = 2 Theta_t' Qbar (Psi_t x + Gamma_t u(k-1) + D_t d - 1 (x) r) (+ rho_1 on eps),
+
+so H and the constraint matrix are fixed; only f and the bounds change from step to step.
+
+Constraints (eq. 28), in this row order:
+  simple bounds   |du| <= increment_max (hard), 0 <= eps
+  input rows      u_min - u_trim <= u(k-1) + cumsum(dU) <= u_max - u_trim (hard)
+  output upper    Theta dU - eps <= y_max - Y_free   (for each finite upper limit, i = 1..Hp)
+  output lower    Theta dU + eps >= y_min - Y_free
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from heli_plant_node.discretize import zoh
+from heli_plant_node.states import INPUT_NAMES, N_INPUTS, N_STATES, index
+
+from .settings import EULER_NAMES, RATE_NAMES, ConfigError, MPCSettings
+
+#: The constrained outputs, and their indices in the 41-state vector.
+OUTPUT_NAMES: tuple[str, ...] = EULER_NAMES + RATE_NAMES
+OUTPUT_STATE_INDEX: tuple[int, ...] = tuple(index(n) for n in OUTPUT_NAMES)
+N_TRACKED = 3
+N_OUTPUTS = len(OUTPUT_NAMES)
+
+
+class ModelShapeError(ConfigError):
+    """The controller's model does not have the 41-state, 4-input shape."""
+
+
+def check_model(model: object) -> None:
+    """Raise ModelShapeError naming the field if ``model`` is not a 41-state, 4-input model."""
+    for name, shape in (("A", (N_STATES, N_STATES)), ("B", (N_STATES, N_INPUTS)),
+                        ("x_trim", (N_STATES,)), ("u_trim", (N_INPUTS,))):
+        if not hasattr(model, name):
+            raise ModelShapeError(f"model.{name}: missing; pass a heli_plant_node LinearModel")
+        arr = np.asarray(getattr(model, name), dtype=float)
+        if arr.shape != shape:
+            raise ModelShapeError(
+                f"model.{name}: shape {arr.shape}, expected {shape} "
+                "(the 41-state, 4-input model of eq. 38)"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise ModelShapeError(f"model.{name}: contains NaN or inf")
+    omega = float(getattr(model, "omega", 0.0))
+    if not omega > 0:
+        raise ModelShapeError(f"model.omega: must be positive, got {omega}")
+
+
+def discretize(model: object) -> tuple[np.ndarray, np.ndarray, float]:
+    """(Ad, Bd, Ts): exact ZOH at Ts = 1 rad of azimuth = 1/Omega s."""
+    check_model(model)
+    ts = 1.0 / float(model.omega)
+    Ad, Bd = zoh(model.A, model.B, ts)
+    return Ad, Bd, ts
+
+
+def condense(Ad: np.ndarray, Bd: np.ndarray, C: np.ndarray, Hp: int, Hu: int
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Psi (Hp*ny, n), Gamma (Hp*ny, m), Theta (Hp*ny, Hu*m); see the module docstring."""
+    n, m = Bd.shape
+    ny = C.shape[0]
+    Psi = np.zeros((Hp * ny, n))
+    Gamma = np.zeros((Hp * ny, m))
+    Theta = np.zeros((Hp * ny, Hu * m))
+    CPhi = [np.zeros((ny, m))]  # C Phi_i, Phi_0 = 0
+    Ai = np.eye(n)  # A^(i-1)
+    Phi = np.zeros((n, m))
+    for i in range(1, Hp + 1):
+        Phi = Phi + Ai @ Bd  # Phi_i = Phi_{i-1} + A^(i-1) B
+        Ai = Ad @ Ai  # A^i
+        CPhi.append(C @ Phi)
+        rows = slice((i - 1) * ny, i * ny)
+        Psi[rows] = C @ Ai
+        Gamma[rows] = CPhi[i]
+        for l_ in range(min(i, Hu)):
+            Theta[rows, l_ * m:(l_ + 1) * m] = CPhi[i - l_]
+    return Psi, Gamma, Theta
+
+
+@dataclass(frozen=True)
+class QPData:
+    """The fixed parts of the condensed QP: min 0.5 z'Hz + f'z, lower <= [I; A] z <= upper.
+
+    The first ``n_simple`` = len(z) constraints are simple bounds on z; ``A`` holds the general
+    rows.  ``row_names`` names every constraint (simple bounds first).
+    """
+
+    H: np.ndarray
+    A: np.ndarray
+    n_simple: int
+    row_names: tuple[str, ...]
+
+
+class CondensedMPC:
+    """Eqs. 27-29 for one model and one MPCSettings: fixed QP data plus per-step vectors.
+
+    ``disturbance_map`` D (6, nd) maps the estimator's output-disturbance state onto
+    [phi, theta, psi, p, q, r]; the augmented state passed to :meth:`vectors` is [x (41); d (nd)].
+    """
+
+    def __init__(self, model: object, settings: MPCSettings,
+                 disturbance_map: np.ndarray | None = None,
+                 discrete: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+        check_model(model)
+        s = settings
+        self.settings = s
+        self.u_trim = np.asarray(model.u_trim, dtype=float).copy()
+        self.x_trim = np.asarray(model.x_trim, dtype=float).copy()
+        if discrete is None:
+            Ad, Bd, _ = discretize(model)
+        else:
+            Ad, Bd = discrete
+        self.Ad, self.Bd = Ad, Bd
+        D = np.zeros((N_OUTPUTS, 0)) if disturbance_map is None else np.asarray(disturbance_map)
+        if D.shape[0] != N_OUTPUTS:
+            raise ConfigError(f"disturbance_map: {D.shape[0]} rows, expected {N_OUTPUTS}")
+        self.nd = D.shape[1]
+        m, Hp, Hu = N_INPUTS, s.Hp, s.Hu
+        C = np.zeros((N_OUTPUTS, N_STATES))
+        C[np.arange(N_OUTPUTS), OUTPUT_STATE_INDEX] = 1.0
+        Psi, Gamma, Theta = condense(Ad, Bd, C, Hp, Hu)
+        Psi = np.hstack([Psi, np.tile(D, (Hp, 1))])  # augmented state [x; d]
+        self.Psi, self.Gamma, self.Theta = Psi, Gamma, Theta
+        soft = s.soft_outputs
+        nu = Hu * m
+        nz = nu + (1 if soft else 0)
+        self.nu, self.nz, self.soft = nu, nz, soft
+
+        # --- cost (eq. 27): tracked rows are the first 3 of every 6 ---
+        tracked = np.array([i * N_OUTPUTS + j for i in range(Hp) for j in range(N_TRACKED)])
+        Qbar = np.tile(np.asarray(s.Q), Hp)
+        Rbar = np.tile(np.asarray(s.R), Hu)
+        Tt = Theta[tracked]
+        TtQ = Tt.T * Qbar  # Theta_t' Qbar
+        H = np.zeros((nz, nz))
+        H[:nu, :nu] = 2.0 * (TtQ @ Tt + np.diag(Rbar))
+        if soft:
+            H[nu, nu] = 2.0 * s.slack_quadratic
+        self.Fx = np.zeros((nz, Psi.shape[1]))
+        self.Fu = np.zeros((nz, m))
+        self.Fr = np.zeros((nz, N_TRACKED))
+        self.Fx[:nu] = 2.0 * TtQ @ Psi[tracked]
+        self.Fu[:nu] = 2.0 * TtQ @ Gamma[tracked]
+        self.Fr[:nu] = -2.0 * TtQ @ np.tile(np.eye(N_TRACKED), (Hp, 1))
+        self.f0 = np.zeros(nz)
+        if soft:
+            self.f0[nu] = s.slack_linear
+
+        # --- constraints (eq. 28) ---
+        names: list[str] = []
+        lb = np.concatenate([-np.tile(s.increment_max, Hu), [0.0] if soft else []])
+        ub = np.concatenate([np.tile(s.increment_max, Hu), [np.inf] if soft else []])
+        names += [f"d{n}" for _ in range(Hu) for n in INPUT_NAMES]
+        if soft:
+            names.append("slack")
+        self._simple_lb, self._simple_ub = lb, ub
+        rows = []
+        L = np.kron(np.tril(np.ones((Hu, Hu))), np.eye(m))
+        rows.append(np.hstack([L, np.zeros((nu, nz - nu))]))
+        self._u_lo = np.tile(np.asarray(s.input_min) - self.u_trim, Hu)
+        self._u_hi = np.tile(np.asarray(s.input_max) - self.u_trim, Hu)
+        names += [f"{n}" for _ in range(Hu) for n in INPUT_NAMES]
+        rate_trim = self.x_trim[[index(n) for n in RATE_NAMES]]
+        ymin = np.concatenate([s.euler_min, -np.asarray(s.rate_max) - rate_trim])
+        ymax = np.concatenate([s.euler_max, np.asarray(s.rate_max) - rate_trim])
+        ymin_all, ymax_all = np.tile(ymin, Hp), np.tile(ymax, Hp)
+        ynames = [OUTPUT_NAMES[j] for _ in range(Hp) for j in range(N_OUTPUTS)]
+        self._up_idx = np.flatnonzero(np.isfinite(ymax_all))
+        self._lo_idx = np.flatnonzero(np.isfinite(ymin_all))
+        self._ymax = ymax_all[self._up_idx]
+        self._ymin = ymin_all[self._lo_idx]
+        eps_col_up = -np.ones((len(self._up_idx), 1)) if soft else np.zeros((len(self._up_idx), 0))
+        eps_col_lo = np.ones((len(self._lo_idx), 1)) if soft else np.zeros((len(self._lo_idx), 0))
+        rows.append(np.hstack([Theta[self._up_idx], eps_col_up]))
+        rows.append(np.hstack([Theta[self._lo_idx], eps_col_lo]))
+        names += [f"{ynames[i]}_max" for i in self._up_idx]
+        names += [f"{ynames[i]}_min" for i in self._lo_idx]
+        A = np.vstack(rows)
+        self.qp = QPData(H=H, A=A, n_simple=nz, row_names=tuple(names))
+        n_rows = nz + A.shape[0]
+        self.n_rows = n_rows
+        n_up = len(self._up_idx)
+        su = slice(nz, nz + nu)
+        sup = slice(nz + nu, nz + nu + n_up)
+        slo = slice(nz + nu + n_up, n_rows)
+        # Per-step data as one affine map of w = [xe; u(k-1); r]:
+        #   [f; upper; lower] = c0 + G w   (rows of G are zero where a bound is constant).
+        ne = Psi.shape[1]
+        nw = ne + m + N_TRACKED
+        G = np.zeros((nz + 2 * n_rows, nw))
+        c0 = np.zeros(nz + 2 * n_rows)
+        G[:nz, :ne], G[:nz, ne:ne + m], G[:nz, ne + m:] = self.Fx, self.Fu, self.Fr
+        c0[:nz] = self.f0
+        up0, lo0 = nz, nz + n_rows  # offsets of upper and lower in the stacked vector
+        c0[up0:up0 + nz], c0[lo0:lo0 + nz] = ub, lb
+        Tu = -np.tile(np.eye(m), (Hu, 1))
+        for off, const in ((up0, self._u_hi), (lo0, self._u_lo)):
+            G[off + su.start:off + su.stop, ne:ne + m] = Tu
+            c0[off + su.start:off + su.stop] = const
+        G[up0 + sup.start:up0 + sup.stop, :ne] = -Psi[self._up_idx]
+        G[up0 + sup.start:up0 + sup.stop, ne:ne + m] = -Gamma[self._up_idx]
+        c0[up0 + sup.start:up0 + sup.stop] = self._ymax
+        c0[up0 + slo.start:up0 + slo.stop] = np.inf
+        G[lo0 + slo.start:lo0 + slo.stop, :ne] = -Psi[self._lo_idx]
+        G[lo0 + slo.start:lo0 + slo.stop, ne:ne + m] = -Gamma[self._lo_idx]
+        c0[lo0 + slo.start:lo0 + slo.stop] = self._ymin
+        c0[lo0 + sup.start:lo0 + sup.stop] = -np.inf
+        self._G, self._c0 = G, c0
+        self._w = np.zeros(nw)
+        self._ne, self._nw = ne, nw
+        self._sf = slice(0, nz)
+        self._su_all = slice(up0, up0 + n_rows)
+        self._sl_all = slice(lo0, lo0 + n_rows)
+        # names for active-set reporting: bound reached from above (upper) or below (lower)
+        hi_names, lo_names = [], []
+        for i, nm in enumerate(names):
+            if i < nz + nu:
+                hi_names.append(nm + "_max")
+                lo_names.append(nm + "_min")
+            else:
+                hi_names.append(nm)
+                lo_names.append(nm)
+        if soft:
+            hi_names[nz - 1] = lo_names[nz - 1] = "slack_bound"
+        self._hi_names = np.array(hi_names, dtype=object)
+        self._lo_names = np.array(lo_names, dtype=object)
+        self.u_lo_dev = np.asarray(s.input_min) - self.u_trim
+        self.u_hi_dev = np.asarray(s.input_max) - self.u_trim
+        self.y_lo_dev, self.y_hi_dev = ymin, ymax
+
+    def free_response(self, xe: np.ndarray, u_prev: np.ndarray) -> np.ndarray:
+        """Y_free = Psi [x; d] + Gamma u(k-1): the predicted outputs with dU = 0."""
+        return self.Psi @ xe + self.Gamma @ u_prev
+
+    def vectors(self, xe: np.ndarray, u_prev: np.ndarray, r: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(f, lower, upper) for the augmented state estimate, previous input and reference.
+
+        All perturbations: xe = [x - x_trim; d], u_prev = u(k-1) - u_trim, r = Euler reference.
+        One matrix-vector product: [f; upper; lower] = c0 + G [xe; u_prev; r].
+        """
+        w = self._w
+        ne = self._ne
+        w[:ne] = xe
+        w[ne:ne + N_INPUTS] = u_prev
+        w[ne + N_INPUTS:] = r
+        v = self._c0 + self._G @ w
+        return v[self._sf], v[self._sl_all], v[self._su_all]
+
+    def active_names(self, upper_idx: np.ndarray, lower_idx: np.ndarray,
+                     slack: float = 0.0, tol: float = 1e-9) -> list[str]:
+        """Names of the constraints at their upper / lower bound (row indices), deduplicated."""
+        names = list(self._hi_names[upper_idx]) + list(self._lo_names[lower_idx])
+        out = [n for n in dict.fromkeys(names) if n != "slack_bound"]
+        if self.soft and slack > tol:
+            out.append("slack")
+        return out
+
+    def active(self, z: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+               tol: float = 1e-7) -> list[str]:
+        """Names of the constraints active (within tol) at z, from the primal values."""
+        az = np.concatenate([z, self.qp.A @ z])
+        scale = tol * (1.0 + np.abs(az))
+        hi = np.flatnonzero(np.isfinite(upper) & (az >= upper - scale))
+        lo = np.flatnonzero(np.isfinite(lower) & (az <= lower + scale))
+        return self.active_names(hi, lo, float(z[-1]) if self.soft else 0.0)
+
+    def output_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(y_min, y_max) perturbation bounds on [phi, theta, psi, p, q, r]."""
+        return self.y_lo_dev.copy(), self.y_hi_dev.copy()

@@ -1,0 +1,137 @@
+"""QP back-ends for the condensed MPC: set up once, then only vectors change per step.
+
+Problem: min 0.5 z'Hz + f'z  s.t.  lower <= [I; A] z <= upper, the first len(z) rows being simple
+bounds (mpc.QPData).  H and A are passed once at construction; :meth:`solve` takes the new f,
+lower, upper, and warm starts from the previous solution.  No back-end raises in the loop: a
+failed or infeasible solve comes back as ``QPResult(ok=False, status=...)``.
+
+* ``daqp``: DAQP (Arnstrom, Bemporad & Axehill 2022), an exact dual active-set method.  The
+  workspace (Cholesky factor of H and the dual data) is built in ``setup``; ``update`` only
+  refreshes f and the bounds, and the previous active set is the warm start.
+* ``osqp``: OSQP 1.x (Stellato et al. 2020) ADMM, tuned for accuracy: eps_abs = eps_rel = 1e-8,
+  solution polishing, warm start from the previous primal/dual pair.  Its KKT matrix is factored
+  in ``setup`` and the loop passes only vectors.  Measured on this QP, fixed-rho ADMM does not
+  reach 1e-8 in 20000 iterations, so OSQP's own rho adaptation stays on: OSQP then refactors its
+  KKT matrix internally when it changes rho, and polishing factors the small reduced system of
+  the active constraints; neither is a rebuild of the MPC matrices.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from .mpc import QPData
+
+_EMPTY = np.zeros(0, dtype=int)
+
+
+
+
+@dataclass(frozen=True)
+class QPResult:
+    """One solve: z (or None), ok, status text, iterations, wall time of update + solve, and the
+    rows whose multiplier is nonzero at the upper / at the lower bound (active set)."""
+
+    z: np.ndarray | None
+    ok: bool
+    status: str
+    iterations: int
+    solve_time_s: float
+    upper_active: np.ndarray = field(default_factory=lambda: _EMPTY)
+    lower_active: np.ndarray = field(default_factory=lambda: _EMPTY)
+
+
+class DaqpBackend:
+    """DAQP workspace reused across steps (daqp.Model: setup once, update f/bounds)."""
+
+    name = "daqp"
+    _STATUS = {1: "optimal", 2: "soft_optimal", -1: "infeasible", -2: "cycling",
+               -3: "unbounded", -4: "iteration_limit", -5: "nonconvex",
+               -6: "overdetermined_initial_set", -7: "time_limit"}
+
+    def __init__(self, qp: QPData, max_iter: int = 2000) -> None:
+        import daqp
+
+        self._model = daqp.Model()
+        nz = qp.H.shape[0]
+        m = qp.n_simple + qp.A.shape[0]
+        self._m = m
+        lo = np.full(m, -np.inf)
+        hi = np.full(m, np.inf)
+        flag, _ = self._model.setup(
+            np.ascontiguousarray(qp.H), np.zeros(nz), np.ascontiguousarray(qp.A),
+            hi, lo, np.zeros(m, dtype=np.int32),
+        )
+        if flag < 0:
+            raise RuntimeError(f"daqp setup failed with exit flag {flag}")
+        self._model.settings = {"iter_limit": int(max_iter), "primal_tol": 1e-9,
+                                "dual_tol": 1e-12}
+
+    def solve(self, f: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> QPResult:
+        t0 = time.perf_counter()
+        try:
+            self._model.update(f=f, bupper=upper, blower=lower)
+            x, _, flag, info = self._model.solve()
+        except Exception as exc:  # never raise in the loop
+            return QPResult(None, False, f"error: {exc}", 0, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        ok = flag > 0 and bool(np.all(np.isfinite(x)))
+        status = self._STATUS.get(flag, f"flag {flag}")
+        if not ok:
+            return QPResult(None, False, status, int(info.get("iterations", 0)), dt)
+        lam = info["lam"]
+        return QPResult(x, True, status, int(info["iterations"]), dt,
+                        np.flatnonzero(lam > 0), np.flatnonzero(lam < 0))
+
+
+class OsqpBackend:
+    """OSQP tuned for accuracy; set up once, then ``update(q, l, u)`` and warm-started solves."""
+
+    name = "osqp"
+
+    def __init__(self, qp: QPData, max_iter: int = 20000) -> None:
+        import osqp
+
+        nz = qp.H.shape[0]
+        P = sp.triu(sp.csc_matrix(qp.H), format="csc")
+        A = sp.vstack([sp.eye(nz), sp.csc_matrix(qp.A)], format="csc")
+        m = A.shape[0]
+        self._solver = osqp.OSQP()
+        self._solver.setup(
+            P, np.zeros(nz), A, np.full(m, -np.inf), np.full(m, np.inf),
+            eps_abs=1e-8, eps_rel=1e-8, eps_prim_inf=1e-9, eps_dual_inf=1e-9,
+            polishing=True, polish_refine_iter=5, warm_starting=True, adaptive_rho=True,
+            max_iter=int(max_iter), verbose=False,
+        )
+        self._solved = osqp.SolverStatus.OSQP_SOLVED
+
+    def solve(self, f: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> QPResult:
+        t0 = time.perf_counter()
+        try:
+            self._solver.update(q=f, l=lower, u=upper)
+            res = self._solver.solve(raise_error=False)
+        except Exception as exc:  # never raise in the loop
+            return QPResult(None, False, f"error: {exc}", 0, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        status = str(res.info.status).lower().replace(" ", "_")
+        ok = res.info.status_val == self._solved and res.x is not None and bool(
+            np.all(np.isfinite(res.x)))
+        if not ok:
+            return QPResult(None, False, status, int(res.info.iter), dt)
+        y = res.y
+        tol = 1e-9 * max(1.0, float(np.abs(y).max(initial=0.0)))
+        return QPResult(np.array(res.x), True, status, int(res.info.iter), dt,
+                        np.flatnonzero(y > tol), np.flatnonzero(y < -tol))
+
+
+def make_backend(name: str, qp: QPData, max_iter: int = 2000) -> DaqpBackend | OsqpBackend:
+    """The back-end called ``name`` ("daqp" or "osqp") set up on ``qp``."""
+    if name == "daqp":
+        return DaqpBackend(qp, max_iter)
+    if name == "osqp":
+        return OsqpBackend(qp, max(max_iter, 20000))
+    raise ValueError(f"unknown QP back-end {name!r}; choose daqp or osqp")

@@ -1,0 +1,56 @@
+# Puma SA 330, configuration "padfield": the paper model with Padfield (2007) corrections:
+# Pitt-Peters 15 pi/32, wake angle with (lambda_0 - w), 5 deg forward shaft tilt, tailplane and fin.
+# Grades refer to /work/shared/notes/model_data.md. SI units, angles in rad.
+# Values marked "calibrated" were written by tools/calibrate_model.py (see its report).
+parameters:
+  mass: {value: 5805.0, unit: kg, source: "model_data.md, grade B"}
+  Ixx: {value: 9638.0, unit: kg m^2, source: "model_data.md, grade A-"}
+  Iyy: {value: 33240.0, unit: kg m^2, source: "model_data.md, grade A-"}
+  Izz: {value: 25889.0, unit: kg m^2, source: "model_data.md, grade A-"}
+  Ixz: {value: 2226.0, unit: kg m^2, source: "model_data.md, grade A- (Padfield sign: I_13 = -Ixz)"}
+  gravity: {value: 9.81, unit: m/s^2, source: "standard"}
+  air_density: {value: 1.225, unit: kg/m^3, source: "ISA sea level (assumed), model_data.md"}
+  n_blades: {value: 4, unit: "-", source: "paper eq. 9, grade A"}
+  radius: {value: 7.5, unit: m, source: "model_data.md, grade A- (g/(Omega^2 R) in A_p)"}
+  omega: {value: 27.0, unit: rad/s, source: "paper appendix, grade A"}
+  chord: {value: 0.5401, unit: m, source: "model_data.md, grade A-"}
+  lift_slope: {value: 5.73, unit: 1/rad, source: "model_data.md, grade A-"}
+  twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
+  hinge_offset: {value: 0.285, unit: m, source: "model_data.md e/R 0.033-0.038, grade D (0.038 R)"}
+  flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
+  segment_fraction_1: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds of R - e (paper eq. 8, n = 3, lengths unpublished)"}
+  segment_fraction_2: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds"}
+  flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
+  lag_spring: {value: 0.0, unit: N m/rad, source: "unpublished; lag stiffness from hinge offset only"}
+  lag_damper: {value: 3300.0, unit: N m s/rad, source: "unpublished; initial guess ~20% critical"}
+  bend_spring_1: {value: 400000.0, unit: N m/rad, source: "unpublished; initial guess"}
+  bend_spring_2: {value: 200000.0, unit: N m/rad, source: "unpublished; initial guess"}
+  bend_damper_1: {value: 1000.0, unit: N m s/rad, source: "unpublished; initial guess"}
+  bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
+  profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
+  drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
+  hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
+  hub_x: {value: 0.0, unit: m, source: "paper eq. 2 (hub on the vertical through the cg)"}
+  shaft_tilt: {value: 0.0872665, unit: rad, source: "model_data.md, grade C: 5 deg forward"}
+  wake_skew_gain: {value: 1.4726216, unit: "-", source: "Pitt-Peters 15 pi / 32 (model_data.md note 1)"}
+  wake_skew_w_sign: {value: -1.0, unit: "-", source: "momentum sign: chi = atan(u / (lambda_0 - w)), consistent with eq. 11"}
+  fuselage_length: {value: 14.06, unit: m, source: "model_data.md, grade B"}
+  fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
+  fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
+  fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
+  fuselage_cd_friction: {value: 0.08, unit: "-", source: "unpublished; initial guess"}
+  fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
+  fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
+  tail_thrust_gain: {value: 35000.0, unit: N/rad, source: "unpublished; initial guess"}
+  tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
+  tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
+  tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}
+  tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md, grade B/C"}
+  tailplane_arm: {value: 8.9, unit: m, source: "model_data.md, grade B/C"}
+  tailplane_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B/C"}
+  fin_area: {value: 1.395, unit: m^2, source: "model_data.md, grade B"}
+  fin_arm: {value: 8.6, unit: m, source: "model_data.md, grade B"}
+  fin_height: {value: 1.0, unit: m, source: "assumed: fin centre of pressure 1 m above the cg"}
+  fin_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B"}
+  n_azimuth: {value: 12, unit: "-", source: "numerics: azimuths in the full-revolution mean (Gaonkar-Peters)"}
+  hover_speed: {value: 0.2572, unit: m/s, source: "model_data.md note 3: hover wake angle 0.0237 implies 0.5 kt"}

@@ -1,0 +1,75 @@
+"""Slender-body fuselage in the uniform downwash (paper eqs. 12-15, Drela 1999).
+
+Profile R_f(s) = 2 d (sqrt(s/l) - s/l) (eq. 13), s from the nose along the fuselage reference line
+(body x axis), strip position r_AS = [x_F - s, 0, z_F] (eq. 15).  Local air velocity
+V = -(V_A + omega x r_AS) + [0, 0, k lambda_0] (eqs. 14-15) with k = fuselage_downwash_factor:
+air moving down past the fuselage gives a download (the physical sign; model_data.md note 4).
+
+Decision on eq. 12's slender-body lift term: we use V_1 = the axial flow speed from nose to tail
+(-V . x_A), so that the forebody (dR_f/ds > 0) is pushed along the crossflow, the classical
+destabilising Munk moment; the printed formula leaves the sign of V_1 open.
+
+Quadrature: the substitution s = l t^2 removes the square root, R_f = 2 d (t - t^2) and
+ds = 2 l t dt, so the integrands are smooth in t; Gauss-Legendre with 10 nodes on t in [0, 1].
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from .params import HelicopterParams
+
+N_NODES = 10
+
+
+@lru_cache(maxsize=16)
+def _nodes(params: HelicopterParams) -> tuple[np.ndarray, ...]:
+    xi, w = np.polynomial.legendre.leggauss(N_NODES)
+    t = 0.5 * (xi + 1.0)
+    wt = 0.5 * w
+    ell, d = params.fuselage_length, params.fuselage_height
+    s = ell * t**2
+    ds = 2.0 * ell * t * wt  # ds for each node
+    rf = 2.0 * d * (t - t**2)
+    rf_drf = rf * 2.0 * d * (1.0 - 2.0 * t) * wt  # R_f dR_f/ds ds
+    r_as = np.stack(
+        [params.fuselage_nose_x - s, np.zeros_like(s), np.full_like(s, params.fuselage_nose_z)], -1
+    )
+    return r_as, ds, rf, rf_drf
+
+
+def fuselage_loads(
+    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, lambda0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Force and moment about the cg (body axes) of the fuselage; lambda0 (K,) -> (K, 3) each."""
+    r_as, ds, rf, rf_drf = _nodes(params)
+    rho = params.air_density
+    lam = np.atleast_1d(np.asarray(lambda0, dtype=float))
+    kin = vel[None, :] + np.cross(omega[None, :], r_as)  # (n, 3)
+    air = -kin[None, :, :] + np.zeros((lam.size, 1, 3))
+    air[:, :, 2] += params.fuselage_downwash_factor * lam[:, None]
+    v1 = air[:, :, 0]
+    v_perp = air.copy()
+    v_perp[:, :, 0] = 0.0
+    speed = np.linalg.norm(air, axis=-1)
+    perp = np.linalg.norm(v_perp, axis=-1)
+    lift = rho * v_perp * (-v1)[..., None] * (2.0 * np.pi * rf_drf)[None, :, None]
+    drag = (
+        0.5
+        * rho
+        * (
+            (speed * params.fuselage_cd_friction * 2.0 * rf * ds)[..., None] * air
+            + (perp * params.fuselage_cd_pressure * 2.0 * rf * ds)[..., None] * v_perp
+        )
+    )
+    df = lift + drag
+    force = df.sum(axis=1)
+    moment = np.cross(r_as[None, :, :], df).sum(axis=1)
+    return force, moment
+
+
+def fuselage_planform_area(params: HelicopterParams) -> float:
+    """int 2 R_f ds = (2/3) l d (used in hand checks)."""
+    return 2.0 / 3.0 * params.fuselage_length * params.fuselage_height

@@ -1,0 +1,93 @@
+"""Linearisation of the constant-coefficient model about a trim (paper eq. 26).
+
+Central differences of :func:`model.averaged_derivatives` (inflow eliminated inside each
+evaluation) with per-state steps of eps in the paper's nondimensional units (velocities in Omega R,
+rates in Omega, angles in rad), so every column is perturbed by a comparable physical amount.  The
+accuracy is checked by repeating with half the step: the two estimates must agree to
+``rtol`` relative to each row's scale.  Returns a heli_plant_node.linear_model.LinearModel in SI.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import model
+from .errors import LinearizationError
+from .linear_model import LinearModel
+from .params import HelicopterParams, load_helicopter
+from .states import N_INPUTS, N_STATES, nondimensional_scale
+from .trim import TrimResult, trim
+
+EPS = 1e-5
+
+
+def _jac(params: HelicopterParams, x0, u0, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    s = nondimensional_scale(params.omega, params.radius)
+    hx = eps / s
+    A = np.empty((N_STATES, N_STATES))
+    B = np.empty((N_STATES, N_INPUTS))
+    for j in range(N_STATES):
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += hx[j]
+        xm[j] -= hx[j]
+        A[:, j] = (
+            model.averaged_derivatives(params, xp, u0) - model.averaged_derivatives(params, xm, u0)
+        ) / (2 * hx[j])
+    for j in range(N_INPUTS):
+        up, um = u0.copy(), u0.copy()
+        up[j] += eps
+        um[j] -= eps
+        B[:, j] = (
+            model.averaged_derivatives(params, x0, up) - model.averaged_derivatives(params, x0, um)
+        ) / (2 * eps)
+    return A, B
+
+
+def linearize(
+    params: HelicopterParams,
+    trim_result: TrimResult,
+    eps: float = EPS,
+    check: bool = True,
+    rtol: float = 1e-4,
+) -> LinearModel:
+    """A (41x41), B (41x4) in SI about trim_result; raises LinearizationError if inaccurate."""
+    x0 = np.asarray(trim_result.x_trim, dtype=float)
+    u0 = np.asarray(trim_result.u_trim, dtype=float)
+    A, B = _jac(params, x0, u0, eps)
+    err = float("nan")
+    if check:
+        A2, B2 = _jac(params, x0, u0, 0.5 * eps)
+        # Richardson: error of the finer estimate ~ (A - A2) / 3
+        M1, M2 = np.hstack([A, B]), np.hstack([A2, B2])
+        row = np.maximum(np.abs(M2).max(axis=1, keepdims=True), 1e-12)
+        err = float(np.max(np.abs(M1 - M2) / row))
+        if err > rtol:
+            raise LinearizationError(
+                f"central differences disagree on halving the step by {err:.1e} (> {rtol:.0e})"
+            )
+        A, B = A2 + (A2 - A) / 3.0, B2 + (B2 - B) / 3.0
+    return LinearModel(
+        A=A,
+        B=B,
+        x_trim=x0,
+        u_trim=u0,
+        omega=params.omega,
+        radius=params.radius,
+        condition=trim_result.condition.label(),
+        meta={
+            "config": params.name,
+            "step_halving_error": err,
+            "trim_residual": trim_result.residual,
+            "inflow": dict(trim_result.inflow),
+        },
+    )
+
+
+def linear_model(
+    config: str | HelicopterParams = "paper", condition: str = "hover", mass_scale: float = 1.0
+) -> LinearModel:
+    """One call: load the config, scale mass and inertias, trim at condition and linearise."""
+    params = config if isinstance(config, HelicopterParams) else load_helicopter(config)
+    if mass_scale != 1.0:
+        params = params.scaled(mass_scale)
+    return linearize(params, trim(params, condition))

@@ -1,0 +1,240 @@
+"""Assembly of the 41-state nonlinear model (paper eq. 21 in implicit, linear-in-acceleration form).
+
+Generalised speeds: body velocity V = (u, v, w), body rates omega = (p, q, r) and the 16 individual
+blade coordinates (4 blades x beta, zeta, beta2, beta3).  By Kane's method / virtual work every
+span point P contributes  G_P^T (F_aero,P - dm (G_P z' + a_rest,P))  with
+G_P = [I, -[r_P x], dr_P/dq] and z' = (V', omega', q''); with the fuselage as a rigid body of mass
+M_f at c (so that fuselage + undeflected blades have the published mass, cg and inertia) this gives
+one linear system per evaluation
+    M(x, psi) z' = F(x, u, psi)                (22 x 22)
+6 Newton-Euler rows (rotor aero and blade inertia reactions, fuselage, tail, gravity M g at the cg;
+gravity is left out of the blade rows as in the paper) and 16 blade rows (eqs. 1-8, flap spring,
+lag spring and damper, bending springs and dampers).  The blade accelerations are then expressed in
+multiblade coordinates (eq. 9) by q'' = T q_mb'' + 2 Omega T' q_mb' + Omega^2 T'' q_mb (constant
+Omega); premultiplying the blade rows by T^T instead would give the same solution.
+
+The inflow (eqs. 10-11) is eliminated by an inner Newton solve on lambda_0 at each evaluation.
+
+Two models:
+- :func:`derivatives` (x, u, psi): the periodic model at rotor azimuth psi (blade 1), SI, d/dt;
+  lambda_0 from the instantaneous thrust.
+- :func:`averaged_derivatives` (x, u): the constant-coefficient model (Gaonkar and Peters 1980),
+  the mean of the periodic right-hand side over n_azimuth equally spaced azimuths of a full
+  revolution (exact for harmonics below n_azimuth per rev), with lambda_0 from the azimuth-mean
+  thrust.  Used for trim and linearisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from . import inflow as inflow_mod
+from .errors import ConfigError, ModelError
+from .fuselage import fuselage_loads
+from .params import HelicopterParams
+from .rigid_body import euler_rates, gravity_body, skew
+from .rotor import (
+    N_BLADES,
+    N_DOF,
+    AeroContext,
+    geometry,
+    kinematics,
+    mbc_inverse,
+    mbc_matrices,
+    to_blades,
+)
+from .states import N_STATES
+from .tail import tail_loads
+
+N_Z = 6 + N_BLADES * N_DOF  # 22 generalised accelerations
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Fuselage part of the aircraft so that fuselage + undeflected rotor = published data."""
+
+    blade_mass: float
+    fuselage_mass: float
+    fuselage_cg: np.ndarray
+    fuselage_inertia: np.ndarray  # about its own cg
+
+
+@lru_cache(maxsize=16)
+def mass_properties(params: HelicopterParams) -> MassProperties:
+    geo = geometry(params)
+    q0 = np.zeros((1, N_BLADES, N_DOF))
+    T, T1, _, psi_i = mbc_matrices(np.zeros(1), geo)
+    kin = kinematics(params, geo, np.zeros(3), np.zeros(3), q0, q0, psi_i)
+    r = kin.r[0].reshape(-1, 3)
+    dm = np.tile(geo.dm, N_BLADES)
+    blade_mass = float(geo.dm.sum())
+    m_f = params.mass - N_BLADES * blade_mass
+    if m_f <= 0:
+        raise ConfigError("flap_inertia: the blades would outweigh the aircraft (mass)")
+    i_bl = np.einsum("p,pij->ij", dm, np.einsum("pk,pk->p", r, r)[:, None, None] * np.eye(3))
+    i_bl -= np.einsum("p,pi,pj->ij", dm, r, r)
+    c = -(dm[:, None] * r).sum(0) / m_f
+    i_fc = params.inertia_matrix - i_bl - m_f * (c @ c * np.eye(3) - np.outer(c, c))
+    if np.linalg.eigvalsh(i_fc).min() <= 0:
+        raise ConfigError("Ixx/Iyy/Izz: smaller than the blades' own inertia")
+    return MassProperties(blade_mass, m_f, c, i_fc)
+
+
+@dataclass
+class Evaluation:
+    """One evaluation: state derivative(s) and the inflow / rotor quantities behind them."""
+
+    xdot: np.ndarray  # (41,) (averaged) or (K, 41)
+    lambda0: np.ndarray
+    lambdac: np.ndarray
+    chi: np.ndarray
+    thrust: np.ndarray
+    inflow_iterations: int
+
+
+def _unpack_rotor(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    rot = x[9:N_STATES].reshape(N_DOF, 4, 2)  # dof, mbc component, (value, rate)
+    return rot[..., 0], rot[..., 1]
+
+
+def evaluate(
+    params: HelicopterParams,
+    x: np.ndarray,
+    u: np.ndarray,
+    psi: np.ndarray,
+    average: bool,
+    lambda_guess: float | None = None,
+) -> Evaluation:
+    """The model at azimuths psi (K,); average=True gives the constant-coefficient model."""
+    x = np.asarray(x, dtype=float)
+    u = np.asarray(u, dtype=float)
+    psi = np.atleast_1d(np.asarray(psi, dtype=float))
+    K = psi.size
+    geo = geometry(params)
+    mp = mass_properties(params)
+    Om = params.omega
+    vel, w_b = x[0:3], x[3:6]
+    phi, theta = x[6], x[7]
+    q_mb, qd_mb = _unpack_rotor(x)
+    T, T1, T2, psi_i = mbc_matrices(psi, geo)
+    q, qd = to_blades(q_mb, qd_mb, Om, T, T1)
+    kin = kinematics(params, geo, vel, w_b, q, qd, psi_i)
+    ctx = AeroContext(params, geo, kin, u)
+
+    # ---- inflow: inner Newton on lambda_0 (eqs. 10-11)
+    vel_s = geo.c_bs.T @ vel
+    rho_a2 = 2.0 * params.air_density * params.disc_area
+    n_lam = 1 if average else K
+
+    def residual(lam: np.ndarray) -> tuple[np.ndarray, object]:
+        lam_k = np.broadcast_to(lam, (K,)) if average else lam
+        chi, lamc = inflow_mod.wake_skew(params, vel_s, lam_k)
+        aero = ctx.loads(lam_k, lamc)
+        t = aero.thrust.mean(keepdims=True) if average else aero.thrust
+        res = t / rho_a2 - lam * np.sqrt(vel_s[0] ** 2 + vel_s[1] ** 2 + (lam - vel_s[2]) ** 2)
+        return res, (aero, chi, lamc, t)
+
+    if lambda_guess is None:
+        lam = np.full(
+            n_lam, inflow_mod.momentum_lambda0(params, vel_s, params.mass * params.gravity)
+        )
+    else:
+        lam = np.full(n_lam, float(lambda_guess))
+    it = 0
+    for it in range(1, 60):  # noqa: B007 (it is reported)
+        res, _ = residual(lam)
+        h = 1e-6 * (1.0 + np.abs(lam))
+        res_h, _ = residual(lam + h)
+        step = res * h / (res_h - res)
+        lam = lam - np.clip(step, -0.5 * (np.abs(lam) + 1.0), 0.5 * (np.abs(lam) + 1.0))
+        if np.all(np.abs(step) < 1e-13 * (1.0 + np.abs(lam))):
+            break
+    else:
+        raise ModelError(
+            f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
+        )
+    res, (aero, chi, lamc, thrust) = residual(lam)
+
+    # ---- mass matrix and right-hand side (22 x 22 per azimuth)
+    G = np.zeros((K, N_BLADES, 9, 3, N_Z))
+    G[..., 0:3] = np.eye(3)
+    G[..., 3:6] = -skew(kin.r)
+    gq = np.einsum("kbij,kbpjl->kbpil", kin.E, kin.J)
+    for b in range(N_BLADES):
+        G[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] = gq[:, b]
+    dm = geo.dm[None, None, :, None]
+    f_pt = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot) - dm * kin.a_rest
+    M = np.einsum("p,kbpil,kbpim->klm", geo.dm, G, G)
+    F = np.einsum("kbpil,kbpi->kl", G, f_pt)
+
+    # blade springs and dampers (generalised forces on the individual blade rows)
+    k_b, k_z, k1, k2 = (
+        params.flap_spring,
+        params.lag_spring,
+        params.bend_spring_1,
+        params.bend_spring_2,
+    )
+    c_z, c1, c2 = params.lag_damper, params.bend_damper_1, params.bend_damper_2
+    d1, d2 = q[..., 2] - q[..., 0], q[..., 3] - q[..., 2]
+    d1d, d2d = qd[..., 2] - qd[..., 0], qd[..., 3] - qd[..., 2]
+    m1, m2 = k1 * d1 + c1 * d1d, k2 * d2 + c2 * d2d
+    q_spring = np.stack(
+        [-k_b * q[..., 0] + m1, -k_z * q[..., 1] - c_z * qd[..., 1], -m1 + m2, -m2], -1
+    )
+    F[:, 6:] += q_spring.reshape(K, -1)
+
+    # fuselage rigid body at c, gravity, fuselage aero, tail
+    c = mp.fuselage_cg
+    Gc = np.zeros((3, 6))
+    Gc[:, 0:3] = np.eye(3)
+    Gc[:, 3:6] = -skew(c)
+    M[:, :6, :6] += mp.fuselage_mass * Gc.T @ Gc
+    M[:, 3:6, 3:6] += mp.fuselage_inertia
+    a_c = np.cross(w_b, vel) + np.cross(w_b, np.cross(w_b, c))
+    F[:, :6] -= mp.fuselage_mass * Gc.T @ a_c
+    F[:, 3:6] -= np.cross(w_b, mp.fuselage_inertia @ w_b)
+    F[:, 0:3] += params.mass * gravity_body(phi, theta, params.gravity)
+    lam_k = np.broadcast_to(lam, (K,))
+    f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_k)
+    F[:, 0:3] += f_fus
+    F[:, 3:6] += m_fus
+    f_t, m_t = tail_loads(params, vel, w_b, u[3])
+    F[:, 0:3] += f_t
+    F[:, 3:6] += m_t
+
+    acc = np.linalg.solve(M, F[..., None])[..., 0]  # (K, 22)
+    qdd = acc[:, 6:].reshape(K, N_BLADES, N_DOF)
+    rhs = (
+        qdd
+        - 2.0 * Om * np.einsum("kbc,jc->kbj", T1, qd_mb)
+        - Om**2 * np.einsum("kbc,jc->kbj", T2, q_mb)
+    )
+    qdd_mb = np.einsum("kcb,kbj->kjc", mbc_inverse(T), rhs)  # (K, dof, comp)
+
+    xdot = np.empty((K, N_STATES))
+    xdot[:, 0:6] = acc[:, 0:6]
+    xdot[:, 6:9] = euler_rates(phi, theta, *w_b)
+    rot = xdot[:, 9:].reshape(K, N_DOF, 4, 2)
+    rot[..., 0] = qd_mb
+    rot[..., 1] = qdd_mb
+    if average:
+        xdot = xdot.mean(axis=0)
+    return Evaluation(xdot, lam, np.atleast_1d(lamc), np.atleast_1d(chi), thrust, it)
+
+
+def azimuths(params: HelicopterParams) -> np.ndarray:
+    """The n_azimuth equally spaced azimuths of the constant-coefficient mean."""
+    return 2.0 * np.pi * np.arange(params.n_azimuth) / params.n_azimuth
+
+
+def derivatives(params: HelicopterParams, x: np.ndarray, u: np.ndarray, psi: float) -> np.ndarray:
+    """Periodic model: dx/dt (41,) at rotor azimuth psi (rad, blade 1 from the tail), SI."""
+    return evaluate(params, x, u, np.array([psi]), average=False).xdot[0]
+
+
+def averaged_derivatives(params: HelicopterParams, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Constant-coefficient model: the full-revolution mean of dx/dt (41,), SI."""
+    return evaluate(params, x, u, azimuths(params), average=True).xdot

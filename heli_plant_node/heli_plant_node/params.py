@@ -1,0 +1,285 @@
+"""Helicopter parameters: a validated frozen dataclass loaded from config/helicopter/*.yaml.
+
+Every YAML entry is ``name: {value: X, unit: "...", source: "..."}``; the loader rejects unknown,
+missing, non-numeric, non-finite and (for the fields that must be positive or non-negative) negative
+values with a :class:`ConfigError` naming the key.  Units are SI (angles in rad).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .errors import ConfigError
+
+#: Where the named configurations live (repo/config/helicopter).
+CONFIG_DIR = Path(__file__).resolve().parents[2] / "config" / "helicopter"
+NAMED_CONFIGS = {"paper": "puma_paper.yaml", "padfield": "puma_padfield.yaml"}
+
+# sign rule per field: "pos" (> 0), "nonneg" (>= 0), "any" (signed, finite)
+_RULES: dict[str, tuple[str, str]] = {
+    # name: (rule, unit)
+    "mass": ("pos", "kg"),
+    "Ixx": ("pos", "kg m^2"),
+    "Iyy": ("pos", "kg m^2"),
+    "Izz": ("pos", "kg m^2"),
+    "Ixz": ("any", "kg m^2"),
+    "gravity": ("pos", "m/s^2"),
+    "air_density": ("pos", "kg/m^3"),
+    "n_blades": ("pos", "-"),
+    "radius": ("pos", "m"),
+    "omega": ("pos", "rad/s"),
+    "chord": ("pos", "m"),
+    "lift_slope": ("pos", "1/rad"),
+    "twist": ("any", "rad"),
+    "hinge_offset": ("nonneg", "m"),
+    "flap_inertia": ("pos", "kg m^2"),
+    "segment_fraction_1": ("pos", "-"),
+    "segment_fraction_2": ("pos", "-"),
+    "flap_spring": ("nonneg", "N m/rad"),
+    "lag_spring": ("nonneg", "N m/rad"),
+    "lag_damper": ("nonneg", "N m s/rad"),
+    "bend_spring_1": ("pos", "N m/rad"),
+    "bend_spring_2": ("pos", "N m/rad"),
+    "bend_damper_1": ("nonneg", "N m s/rad"),
+    "bend_damper_2": ("nonneg", "N m s/rad"),
+    "profile_drag": ("nonneg", "-"),
+    "drag_rise": ("nonneg", "1/rad^2"),
+    "hub_height": ("pos", "m"),
+    "hub_x": ("any", "m"),
+    "shaft_tilt": ("any", "rad"),
+    "wake_skew_gain": ("nonneg", "-"),
+    "wake_skew_w_sign": ("any", "-"),
+    "fuselage_length": ("pos", "m"),
+    "fuselage_height": ("pos", "m"),
+    "fuselage_nose_x": ("any", "m"),
+    "fuselage_nose_z": ("any", "m"),
+    "fuselage_cd_friction": ("nonneg", "-"),
+    "fuselage_cd_pressure": ("nonneg", "-"),
+    "fuselage_downwash_factor": ("nonneg", "-"),
+    "tail_thrust_gain": ("pos", "N/rad"),
+    "tail_arm": ("pos", "m"),
+    "tail_height": ("any", "m"),
+    "tail_hub_drag_area": ("nonneg", "m^2"),
+    "tailplane_area": ("nonneg", "m^2"),
+    "tailplane_arm": ("nonneg", "m"),
+    "tailplane_lift_slope": ("nonneg", "1/rad"),
+    "fin_area": ("nonneg", "m^2"),
+    "fin_arm": ("nonneg", "m"),
+    "fin_height": ("any", "m"),
+    "fin_lift_slope": ("nonneg", "1/rad"),
+    "n_azimuth": ("pos", "-"),
+    "hover_speed": ("nonneg", "m/s"),
+}
+_INTEGER = {"n_blades", "n_azimuth"}
+
+
+@dataclass(frozen=True)
+class HelicopterParams:
+    """Puma SA 330 data for the 41-state model (SI). See the YAML for each value's source.
+
+    Conventions (documented here once): body axes x forward, y starboard, z down, origin at the
+    aircraft centre of gravity with the rotor undeflected; the main rotor turns anticlockwise seen
+    from above (Padfield's convention), azimuth psi measured from the tail; flap and bending angles
+    positive up, lag positive against the rotation.
+    """
+
+    mass: float
+    Ixx: float
+    Iyy: float
+    Izz: float
+    Ixz: float
+    gravity: float
+    air_density: float
+    n_blades: int
+    radius: float
+    omega: float
+    chord: float
+    lift_slope: float
+    twist: float
+    hinge_offset: float
+    flap_inertia: float
+    segment_fraction_1: float
+    segment_fraction_2: float
+    flap_spring: float
+    lag_spring: float
+    lag_damper: float
+    bend_spring_1: float
+    bend_spring_2: float
+    bend_damper_1: float
+    bend_damper_2: float
+    profile_drag: float
+    drag_rise: float
+    hub_height: float
+    hub_x: float
+    shaft_tilt: float
+    wake_skew_gain: float
+    wake_skew_w_sign: float
+    fuselage_length: float
+    fuselage_height: float
+    fuselage_nose_x: float
+    fuselage_nose_z: float
+    fuselage_cd_friction: float
+    fuselage_cd_pressure: float
+    fuselage_downwash_factor: float
+    tail_thrust_gain: float
+    tail_arm: float
+    tail_height: float
+    tail_hub_drag_area: float
+    tailplane_area: float
+    tailplane_arm: float
+    tailplane_lift_slope: float
+    fin_area: float
+    fin_arm: float
+    fin_height: float
+    fin_lift_slope: float
+    n_azimuth: int
+    hover_speed: float
+    name: str = "custom"
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if f.name == "name":
+                continue
+            _check(f.name, getattr(self, f.name))
+            if f.name in _INTEGER:
+                object.__setattr__(self, f.name, int(getattr(self, f.name)))
+        if self.n_blades != 4:
+            raise ConfigError("n_blades: the multiblade transform (eq. 9) is for 4 blades; set 4")
+        if self.hinge_offset >= 0.5 * self.radius:
+            raise ConfigError("hinge_offset: must be well inside the rotor radius")
+        if self.segment_fraction_1 + self.segment_fraction_2 >= 1.0:
+            raise ConfigError(
+                "segment_fraction_1 + segment_fraction_2: must be < 1 (segment 3 takes the rest)"
+            )
+        if self.n_azimuth < 8 or self.n_azimuth % 4:
+            raise ConfigError("n_azimuth: use a multiple of 4, at least 8 (full-revolution mean)")
+        if self.wake_skew_w_sign not in (-1.0, 1.0):
+            raise ConfigError("wake_skew_w_sign: +1 (paper eq. 10: w + lambda_0) or -1")
+        if self.Ixz**2 >= self.Ixx * self.Izz:
+            raise ConfigError("Ixz: inertia matrix not positive definite (Ixz^2 >= Ixx Izz)")
+
+    # ---- derived quantities -------------------------------------------------------------
+    @property
+    def blade_length(self) -> float:
+        """Hinge to tip, m."""
+        return self.radius - self.hinge_offset
+
+    @property
+    def blade_line_density(self) -> float:
+        """Uniform linear mass density m (kg/m) from I_beta = m (R - e)^3 / 3."""
+        return 3.0 * self.flap_inertia / self.blade_length**3
+
+    @property
+    def inertia_matrix(self) -> np.ndarray:
+        """Whole-aircraft inertia about the cg, body axes (Padfield's sign of Ixz)."""
+        return np.array(
+            [[self.Ixx, 0.0, -self.Ixz], [0.0, self.Iyy, 0.0], [-self.Ixz, 0.0, self.Izz]]
+        )
+
+    @property
+    def lock_number(self) -> float:
+        """gamma = rho c a0 R^4 / I_beta."""
+        return self.air_density * self.chord * self.lift_slope * self.radius**4 / self.flap_inertia
+
+    @property
+    def disc_area(self) -> float:
+        return math.pi * self.radius**2
+
+    def scaled(self, mass_scale: float) -> HelicopterParams:
+        """Mass and every inertia element times mass_scale (paper examples 3 and 5)."""
+        if not (math.isfinite(mass_scale) and mass_scale > 0):
+            raise ConfigError(f"mass_scale: must be positive and finite, got {mass_scale}")
+        return dataclasses.replace(
+            self,
+            mass=self.mass * mass_scale,
+            Ixx=self.Ixx * mass_scale,
+            Iyy=self.Iyy * mass_scale,
+            Izz=self.Izz * mass_scale,
+            Ixz=self.Ixz * mass_scale,
+            name=f"{self.name}*{mass_scale:g}",
+        )
+
+    def replace(self, **changes: float) -> HelicopterParams:
+        """A validated copy with some values changed (unknown names rejected)."""
+        _reject_unknown(changes)
+        return dataclasses.replace(self, **changes)
+
+
+def _reject_unknown(keys: Any) -> None:
+    unknown = sorted(set(keys) - set(_RULES) - {"name"})
+    if unknown:
+        raise ConfigError(
+            f"unknown key(s) {', '.join(unknown)}; valid keys are {', '.join(sorted(_RULES))}"
+        )
+
+
+def _check(key: str, value: Any) -> None:
+    rule, unit = _RULES[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise ConfigError(f"{key}: expected a number in {unit}, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(f"{key}: must be finite, got {value!r}")
+    if rule == "pos" and v <= 0:
+        raise ConfigError(f"{key}: must be > 0 ({unit}), got {value!r}")
+    if rule == "nonneg" and v < 0:
+        raise ConfigError(f"{key}: must be >= 0 ({unit}), got {value!r}")
+    if key in _INTEGER and v != int(v):
+        raise ConfigError(f"{key}: must be an integer, got {value!r}")
+
+
+def resolve_config_path(name_or_path: str | Path) -> Path:
+    """'paper' / 'padfield' -> the YAML in config/helicopter; otherwise a file path."""
+    key = str(name_or_path)
+    if key in NAMED_CONFIGS:
+        return CONFIG_DIR / NAMED_CONFIGS[key]
+    path = Path(key)
+    if not path.is_file():
+        raise ConfigError(
+            f"helicopter config {key!r}: not a known name ({', '.join(NAMED_CONFIGS)}) "
+            "and no such file"
+        )
+    return path
+
+
+def read_entries(path: Path) -> dict[str, dict[str, Any]]:
+    """The raw YAML mapping name -> {value, unit, source}, shape-checked."""
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    if not isinstance(data, dict) or "parameters" not in data:
+        raise ConfigError(f"{path}: expected a top-level 'parameters' mapping")
+    entries = data["parameters"]
+    if not isinstance(entries, dict):
+        raise ConfigError(f"{path}: 'parameters' must be a mapping")
+    for key, entry in entries.items():
+        if not isinstance(entry, dict) or set(entry) - {"value", "unit", "source"}:
+            raise ConfigError(f"{key}: expected {{value, unit, source}}, got {entry!r}")
+        if "value" not in entry or "source" not in entry or "unit" not in entry:
+            raise ConfigError(f"{key}: needs value, unit and source")
+        if key in _RULES and entry["unit"] != _RULES[key][1]:
+            raise ConfigError(f"{key}: unit must be {_RULES[key][1]!r}, got {entry['unit']!r}")
+    return entries
+
+
+def load_helicopter(name_or_path: str | Path = "paper", **overrides: float) -> HelicopterParams:
+    """Load a named configuration ('paper', 'padfield') or a YAML file, with optional overrides."""
+    path = resolve_config_path(name_or_path)
+    entries = read_entries(path)
+    _reject_unknown(entries)
+    missing = sorted(set(_RULES) - set(entries))
+    if missing:
+        raise ConfigError(f"{path.name}: missing key(s) {', '.join(missing)}")
+    values = {k: e["value"] for k, e in entries.items()}
+    _reject_unknown(overrides)
+    values.update(overrides)
+    name = str(name_or_path) if str(name_or_path) in NAMED_CONFIGS else path.stem
+    return HelicopterParams(**values, name=name)

@@ -1,0 +1,251 @@
+"""Main rotor: blade kinematics (eqs. 1, 2, 8), blade-element aerodynamics (eqs. 4-7), multiblade
+coordinates (eq. 9).  Everything is vectorised over azimuths (K), blades (4) and span points (9).
+
+Geometry.  Each blade has a flap and a lag hinge at offset e (eq. 2) followed by three rigid
+segments of lengths L_1, L_2, L_3 (fractions of R - e) whose flap angles are beta, beta2, beta3
+(eq. 8: beta2 = beta + delta_1, beta3 = beta2 + delta_2); the lag angle zeta rotates the whole
+blade.  The unit vector of a segment with flap angle b, in the rotating basis (radial, tangential
+= direction of rotation, up) is d(b, zeta) = [cos b cos zeta, -sin zeta, sin b cos zeta], which is
+eq. 2's direction; a point at arc length r from the hinge on segment k is
+    p = [e, 0, 0] + sum_{m<k} L_m d(b_m, zeta) + s d(b_k, zeta),   s = r - sum_{m<k} L_m,
+and in body axes r_P = r_hub + E(psi_i) p with E = C_BS [e_r, e_t, e_u],
+e_r = (-cos psi, sin psi, 0) (psi from the tail, anticlockwise seen from above),
+e_t = d e_r / d psi, e_u = up the shaft.
+
+Kinematics (eq. 1).  With constant Omega, d/dt of the rotating basis gives
+    p' = (a' - Omega b) e_r + (b' + Omega a) e_t + c' e_u
+    p'' = (a'' - 2 Omega b' - Omega^2 a) e_r + (b'' + 2 Omega a' - Omega^2 b) e_t + c'' e_u
+for p = (a, b, c); the absolute acceleration is
+    a_P = (V' + omega x V) + omega' x r + omega x (omega x r) + 2 omega x r_rel' + r_rel''.
+It is linear in (V', omega', q''), which gives the coupled mass matrix of model.py.
+
+Aerodynamics (eqs. 4-7).  U_T, U_P are the components of the air velocity relative to the strip
+(minus its inertial velocity, plus the downwash) along minus the chordwise unit vector t = -dd/dzeta
+and minus the normal n = d x t; alpha = theta - U_P / U_T; the strip force is
+dL n - (dL U_P / U_T + dD) t (eq. 7) with dL, dD of eq. 5 written without division:
+    dL = rho/2 a0 c (theta U_T^2 - U_P U_T),   dL U_P/U_T = rho/2 a0 c (theta U_T U_P - U_P^2),
+    dD = rho/2 c (delta_0 U_T^2 + delta_2 (theta U_T - U_P)^2).
+These integrands are polynomials in r on each segment, so 3-point Gauss-Legendre per segment is
+exact (model_data.md); reverse flow is not treated separately.  Pitch eq. 6 with r from the hinge.
+Generalised forces follow by virtual work: Q_j = sum_P (dr_P/dq_j) . F_P.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .params import HelicopterParams
+
+N_BLADES = 4
+N_DOF = 4  # per blade: beta, zeta, beta2, beta3 (the order of states.py)
+_GAUSS_XI = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
+_GAUSS_W = np.array([5.0, 8.0, 5.0]) / 9.0
+#: blade coordinate index of the flap angle of segment m
+SEGMENT_DOF = (0, 2, 3)
+
+
+@dataclass(frozen=True)
+class RotorGeometry:
+    """Span points and constant matrices of one rotor (cached per parameter set)."""
+
+    arm: np.ndarray  # (9, 3): coefficient of d_m in the position of point p
+    seg: np.ndarray  # (9,): segment of point p
+    arclen: np.ndarray  # (9,): arc length from the hinge
+    dr: np.ndarray  # (9,): quadrature length weight
+    dm: np.ndarray  # (9,): strip mass
+    c_bs: np.ndarray  # (3, 3) shaft -> body
+    r_hub: np.ndarray  # (3,)
+    blade_offsets: np.ndarray  # (4,) psi_i - psi
+    signs: np.ndarray  # (4,) (-1)^i, i = 1..4
+
+
+@lru_cache(maxsize=16)
+def geometry(params: HelicopterParams) -> RotorGeometry:
+    L = params.blade_length * np.array(
+        [
+            params.segment_fraction_1,
+            params.segment_fraction_2,
+            1.0 - params.segment_fraction_1 - params.segment_fraction_2,
+        ]
+    )
+    start = np.concatenate([[0.0], np.cumsum(L)[:-1]])
+    arm = np.zeros((9, 3))
+    seg = np.zeros(9, dtype=int)
+    arclen = np.zeros(9)
+    dr = np.zeros(9)
+    for k in range(3):
+        for g in range(3):
+            p = 3 * k + g
+            s = 0.5 * L[k] * (1.0 + _GAUSS_XI[g])
+            arm[p, :k] = L[:k]
+            arm[p, k] = s
+            seg[p] = k
+            arclen[p] = start[k] + s
+            dr[p] = 0.5 * L[k] * _GAUSS_W[g]
+    g_s = params.shaft_tilt
+    c_bs = np.array(
+        [[np.cos(g_s), 0.0, -np.sin(g_s)], [0.0, 1.0, 0.0], [np.sin(g_s), 0.0, np.cos(g_s)]]
+    )
+    i = np.arange(1, N_BLADES + 1)
+    return RotorGeometry(
+        arm=arm,
+        seg=seg,
+        arclen=arclen,
+        dr=dr,
+        dm=params.blade_line_density * dr,
+        c_bs=c_bs,
+        r_hub=np.array([params.hub_x, 0.0, -params.hub_height]),
+        blade_offsets=-0.5 * np.pi * (i - 1),
+        signs=(-1.0) ** i,
+    )
+
+
+# ---------------------------------------------------------------- multiblade transform (eq. 9)
+def mbc_matrices(psi: np.ndarray, geo: RotorGeometry) -> tuple[np.ndarray, ...]:
+    """T, dT/dpsi, d2T/dpsi2 (K, 4 blades, 4 comps [0, c, s, d]) and the blade azimuths (K, 4)."""
+    psi_i = np.asarray(psi, dtype=float)[:, None] + geo.blade_offsets[None, :]
+    c, s = np.cos(psi_i), np.sin(psi_i)
+    one = np.ones_like(c)
+    zero = np.zeros_like(c)
+    sg = np.broadcast_to(geo.signs, c.shape)
+    T = np.stack([one, c, s, sg], -1)
+    T1 = np.stack([zero, -s, c, zero], -1)
+    T2 = np.stack([zero, -c, -s, zero], -1)
+    return T, T1, T2, psi_i
+
+
+def mbc_inverse(T: np.ndarray) -> np.ndarray:
+    """Exact inverse of T for 4 blades: rows (1/4) 1, (1/2) cos, (1/2) sin, (1/4) (-1)^i."""
+    return np.swapaxes(T, -1, -2) * np.array([0.25, 0.5, 0.5, 0.25])[:, None]
+
+
+def to_blades(q_mb: np.ndarray, qd_mb: np.ndarray, omega: float, T, T1):
+    """Individual blade coordinates and rates (K, 4 blades, 4 dof) from multiblade (4 dof, 4)."""
+    q = np.einsum("kbc,jc->kbj", T, q_mb)
+    qd = np.einsum("kbc,jc->kbj", T, qd_mb) + omega * np.einsum("kbc,jc->kbj", T1, q_mb)
+    return q, qd
+
+
+# ---------------------------------------------------------------- blade kinematics
+@dataclass
+class BladeKinematics:
+    """Arrays over (K azimuths, 4 blades, 9 points)."""
+
+    E: np.ndarray  # (K,4,3,3) rotating basis in body axes (columns e_r, e_t, e_u)
+    r: np.ndarray  # (K,4,9,3) position, body
+    v: np.ndarray  # (K,4,9,3) inertial velocity, body
+    a_rest: np.ndarray  # (K,4,9,3) acceleration at zero V', omega', q''
+    J: np.ndarray  # (K,4,9,3,4) d p / d q (rotating basis)
+    t_hat: np.ndarray  # (K,4,9,3) chordwise unit vector (rotating basis)
+    n_hat: np.ndarray  # (K,4,9,3) normal unit vector (rotating basis)
+    psi_i: np.ndarray  # (K,4)
+    r_hub_station: np.ndarray  # (K,4,9) radial distance from the hub centre (for lambda)
+
+
+def kinematics(
+    params: HelicopterParams,
+    geo: RotorGeometry,
+    vel: np.ndarray,
+    omega_b: np.ndarray,
+    q: np.ndarray,
+    qd: np.ndarray,
+    psi_i: np.ndarray,
+) -> BladeKinematics:
+    """Positions, velocities, rest accelerations and Jacobians of all span points."""
+    Om = params.omega
+    b = q[..., SEGMENT_DOF]  # (K,4,3)
+    bd = qd[..., SEGMENT_DOF]
+    z = q[..., 1][..., None]  # (K,4,1)
+    zd = qd[..., 1][..., None]
+    cb, sb, cz, sz = np.cos(b), np.sin(b), np.cos(z), np.sin(z)
+    zero = np.zeros_like(cb)
+    czb = np.broadcast_to(cz, cb.shape)
+    szb = np.broadcast_to(sz, cb.shape)
+    d = np.stack([cb * cz, -szb, sb * cz], -1)  # (K,4,3m,3)
+    d_b = np.stack([-sb * cz, zero, cb * cz], -1)
+    d_z = np.stack([-cb * sz, -czb, -sb * sz], -1)
+    d_bb = np.stack([-cb * cz, zero, -sb * cz], -1)
+    d_bz = np.stack([sb * sz, zero, -cb * sz], -1)
+    d_zz = np.stack([-cb * cz, szb, -sb * cz], -1)
+    arm = geo.arm
+    ell = np.einsum("pm,kbmc->kbpc", arm, d)
+    bd_ = bd[..., None]
+    zd_ = zd[..., None]
+    ell_d = np.einsum("pm,kbmc->kbpc", arm, d_b * bd_ + d_z * zd_)
+    ell_dd = np.einsum("pm,kbmc->kbpc", arm, d_bb * bd_**2 + 2.0 * d_bz * bd_ * zd_ + d_zz * zd_**2)
+    K = q.shape[0]
+    J = np.zeros((K, N_BLADES, 9, 3, N_DOF))
+    J[..., 1] = np.einsum("pm,kbmc->kbpc", arm, d_z)
+    for m, j in enumerate(SEGMENT_DOF):
+        J[..., j] = arm[None, None, :, m, None] * d_b[:, :, None, m, :]
+    p = ell.copy()
+    p[..., 0] += params.hinge_offset
+    a_, b_ = p[..., 0], p[..., 1]
+    ad, bdd, cd = ell_d[..., 0], ell_d[..., 1], ell_d[..., 2]
+    p_dot = np.stack([ad - Om * b_, bdd + Om * a_, cd], -1)
+    cor = np.stack(
+        [-2.0 * Om * bdd - Om**2 * a_, 2.0 * Om * ad - Om**2 * b_, np.zeros_like(a_)], -1
+    )
+    c, s = np.cos(psi_i), np.sin(psi_i)
+    zero4 = np.zeros_like(c)
+    e_r = np.stack([-c, s, zero4], -1) @ geo.c_bs.T
+    e_t = np.stack([s, c, zero4], -1) @ geo.c_bs.T
+    e_u = np.broadcast_to(geo.c_bs @ np.array([0.0, 0.0, -1.0]), e_r.shape)
+    E = np.stack([e_r, e_t, e_u], -1)  # (K,4,3,3)
+    r = geo.r_hub + np.einsum("kbij,kbpj->kbpi", E, p)
+    r_rel_d = np.einsum("kbij,kbpj->kbpi", E, p_dot)
+    a_rel = np.einsum("kbij,kbpj->kbpi", E, ell_dd + cor)
+    w = omega_b
+    v = vel + np.cross(w, r) + r_rel_d
+    a_rest = np.cross(w, vel) + np.cross(w, np.cross(w, r)) + 2.0 * np.cross(w, r_rel_d) + a_rel
+    # section unit vectors of each point's segment (rotating basis)
+    segs = geo.seg
+    cbp, sbp = cb[:, :, segs], sb[:, :, segs]
+    czp, szp = np.broadcast_to(cz, cbp.shape), np.broadcast_to(sz, cbp.shape)
+    t_hat = np.stack([cbp * szp, czp, sbp * szp], -1)
+    n_hat = np.cross(d[:, :, segs, :], t_hat)
+    return BladeKinematics(E, r, v, a_rest, J, t_hat, n_hat, psi_i, p[..., 0])
+
+
+@dataclass
+class BladeAero:
+    f_rot: np.ndarray  # (K,4,9,3) strip forces, rotating basis
+    thrust: np.ndarray  # (K,) along the shaft, up
+
+
+def pitch(params: HelicopterParams, geo: RotorGeometry, u: np.ndarray, psi_i: np.ndarray):
+    """Blade pitch at every point (eq. 6), (K,4,9)."""
+    cyc = u[0] + u[1] * np.cos(psi_i) + u[2] * np.sin(psi_i)
+    return cyc[..., None] + params.twist * geo.arclen / params.radius
+
+
+class AeroContext:
+    """Precomputed parts of the strip aerodynamics that do not depend on the downwash."""
+
+    def __init__(self, params, geo, kin: BladeKinematics, u: np.ndarray) -> None:
+        self.params = params
+        self.geo = geo
+        self.kin = kin
+        w_rot = -np.einsum("kbji,kbpj->kbpi", kin.E, kin.v)  # air velocity, rotating basis
+        self.ut0 = -np.einsum("kbpi,kbpi->kbp", w_rot, kin.t_hat)
+        self.up0 = -np.einsum("kbpi,kbpi->kbp", w_rot, kin.n_hat)
+        self.theta = pitch(params, geo, u, kin.psi_i)
+        self.coscyc = np.cos(kin.psi_i)[..., None] * kin.r_hub_station / params.radius
+
+    def loads(self, lambda0: np.ndarray, lambdac: np.ndarray) -> BladeAero:
+        """Strip forces for downwash lambda0 + lambdac (r/R) cos(psi) (K,) each."""
+        prm, kin = self.params, self.kin
+        lam = lambda0[:, None, None] + lambdac[:, None, None] * self.coscyc
+        # downwash velocity -lam e_u -> air velocity component; t_hat, n_hat z-components
+        ut = self.ut0 + lam * kin.t_hat[..., 2]
+        up = self.up0 + lam * kin.n_hat[..., 2]
+        th = self.theta
+        q = 0.5 * prm.air_density * prm.chord * self.geo.dr
+        lift = q * prm.lift_slope * (th * ut * ut - up * ut)
+        lift_phi = q * prm.lift_slope * (th * ut * up - up * up)
+        drag = q * (prm.profile_drag * ut * ut + prm.drag_rise * (th * ut - up) ** 2)
+        f = lift[..., None] * kin.n_hat - (lift_phi + drag)[..., None] * kin.t_hat
+        return BladeAero(f, f[..., 2].sum(axis=(1, 2)))

@@ -1,0 +1,57 @@
+# Paper example 4: straight level flight at 40 kt, roll-angle steps, nominal plant.
+# Source: "Constrained Predictive Control of Helicopters", eq. 30; Figure 11. 3.7 s as in the paper.
+name: example4
+description: "Paper example 4: straight level flight at 40 kt, roll-angle steps, nominal plant."
+source: "paper eq. 30; Figure 11"
+flight:
+  condition: "level:40kt"
+  helicopter: paper
+duration_s: 3.7
+seed: 4
+plant:
+  kind: linear        # the paper's setting; `heli study --plant nonlinear` uses the physics model
+  mass_scale: 1.0
+noise:
+  note: >-
+    The paper says only "additive Gaussian white noise" on the plant and the 9 measurements, with
+    no intensities. These per-tick standard deviations are our choice: small enough that the
+    nominal examples can hold the 0.01 rad limits, large enough to be visible in the figures.
+  process_std: {velocity: 2.0e-3, rate: 2.0e-5, angle: 2.0e-6, rotor: 1.0e-5}
+  measurement_std: {velocity: 2.0e-2, rate: 5.0e-4, angle: 2.0e-4}
+reference:
+  note: >-
+    The paper's Figures 8-13 are lost; these piecewise-constant steps are our design: several
+    discontinuous steps of the tracked angle inside its limits, the other two angles held at 0
+    (variations from trim, rad).
+  tracked: phi
+  steps:
+    - [0.0, [-0.2, 0, 0]]
+    - [0.9, [-0.45, 0, 0]]
+    - [1.8, [-0.1, 0, 0]]
+    - [2.7, [-0.3, 0, 0]]
+mpc:
+  Hp: 20
+  Hu: 2
+  Q: [1.0, 1.0, 1.0]
+  R: [1.0, 1.0, 1.0, 1.0]
+  euler_limits:
+    phi: [-1.0, 0.0]
+    theta: [-0.01, 0.01]
+    psi: [-0.01, 0.01]
+  rate_limits: {p: 1.0, q: 1.0, r: 1.0}
+  input_limits:
+    theta_0: [0.0, 0.35]
+    theta_c: [-0.18, 0.18]
+    theta_s: [-0.18, 0.18]
+    theta_T: [0.0, 1.0]
+  increment_limits: {theta_0: 0.175, theta_c: 0.09, theta_s: 0.09, theta_T: 0.5}
+  soft_outputs: true
+  slack_linear: 1.0e+4
+  slack_quadratic: 1.0e+2
+  backend: daqp
+estimator:
+  kind: steady
+  disturbance: auto
+  process_std: {velocity: 2.0e-3, rate: 2.0e-5, angle: 2.0e-6, rotor: 1.0e-5}
+  measurement_std: {velocity: 2.0e-2, rate: 5.0e-4, angle: 2.0e-4}
+  disturbance_std: 1.0e-4

@@ -1,0 +1,378 @@
+"""What the three nodes share: checked parameter declaration, start-up gating, the spin loop.
+
+Only the public rclpy API is used (the PyPI wheels and an apt-installed Jazzy must both work).
+
+Parameters: every node declares a fixed table of :class:`ParamSpec`. A parameter given on the
+command line or in a ``--params-file`` that is not in the table stops start-up with a message
+naming it (rclpy alone would silently ignore it), and so does a value of the wrong type or one
+that fails the spec's check. To see the overrides through public API the node is created with
+``automatically_declare_parameters_from_overrides=True``; the known ones are then undeclared and
+declared again with their descriptor, which picks up the override value and type-checks it.
+
+Start-up gating: a node must not publish before its peers' subscriptions have matched (DDS
+volatile durability drops what was sent before the match, and a lost measurement would stall
+lockstep). :meth:`HeliNode.peers_ready` compares each publisher's matched subscription count
+with the number the stack's topology expects.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import signal
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+try:  # rclpy is an optional dependency of the pure cores, a hard one of the nodes
+    import rclpy
+    from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+    from rclpy.duration import Duration
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.publisher import Publisher
+    from rclpy.signals import SignalHandlerOptions
+except ImportError as exc:  # pragma: no cover - depends on the installation
+    raise SystemExit(
+        "rclpy is not importable: install the ROS 2 wheels (pip install -e '.[pypi-ros]') "
+        f"or source a ROS 2 Jazzy installation ({exc})"
+    ) from exc
+
+#: Parameters every rclpy node has; never reported as unknown.
+BUILTIN_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service"})
+
+#: Exit codes of the node processes (the launcher reports them by name).
+EXIT_OK = 0
+EXIT_CONFIG = 2  # bad parameter or scenario: start-up refused
+EXIT_RUNTIME = 3  # a peer vanished or a lockstep wait timed out
+
+
+class NodeConfigError(Exception):
+    """A parameter or the scenario it names is invalid; the message says which and why."""
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One declared parameter.
+
+    ``default`` fixes the ROS type (float, int, bool, str, list of float/str). ``check`` returns
+    an error text for a bad value (or None). ``dynamic`` parameters may change while running;
+    the others are read-only once the node has started.
+    """
+
+    name: str
+    default: Any
+    description: str
+    check: Callable[[Any], str | None] | None = None
+    dynamic: bool = False
+
+
+def positive(value: Any) -> str | None:
+    """Check: a finite number > 0."""
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        return f"must be a finite number > 0, got {value!r}"
+    return None
+
+
+def non_negative(value: Any) -> str | None:
+    """Check: a finite number >= 0."""
+    if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+        return f"must be a finite number >= 0, got {value!r}"
+    return None
+
+
+def one_of(*choices: str) -> Callable[[Any], str | None]:
+    """Check: a string among ``choices``."""
+
+    def check(value: Any) -> str | None:
+        if value not in choices:
+            return f"must be one of {', '.join(repr(c) for c in choices)}, got {value!r}"
+        return None
+
+    return check
+
+
+@dataclass
+class StartupGate:
+    """Publishers and how many matched subscriptions each needs before the node may publish."""
+
+    needs: list[tuple[Publisher, int]] = field(default_factory=list)
+    opened: bool = False
+
+    def require(self, publisher: Publisher, count: int) -> None:
+        if count > 0:
+            self.needs.append((publisher, count))
+
+    def missing(self) -> list[str]:
+        """Topics still short of subscribers, as 'topic (have/need)'."""
+        return [
+            f"{pub.topic_name} ({pub.get_subscription_count()}/{n})"
+            for pub, n in self.needs
+            if pub.get_subscription_count() < n
+        ]
+
+    def ready(self) -> bool:
+        if not self.opened and not self.missing():
+            self.opened = True
+        return self.opened
+
+
+#: Parameters of every node of the stack.
+COMMON_PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec(
+        "executor", "events",
+        "events: rclpy.experimental.EventsExecutor where this rclpy has it (about half the "
+        "per-message latency), else the SingleThreadedExecutor; single: always the latter",
+        one_of("events", "single"),
+    ),
+)
+
+
+def make_executor(kind: str) -> Any:
+    """The executor named by the ``executor`` parameter (falls back to single-threaded)."""
+    if kind == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+
+            return EventsExecutor()
+        except ImportError:
+            pass
+    return SingleThreadedExecutor()
+
+
+def _coerce(spec: ParamSpec, value: Any, node: str) -> Any:
+    """The given value in the spec's type (an integer is accepted for a float), or an error."""
+    want = spec.default
+    bad = NodeConfigError(
+        f"parameter '{spec.name}' of node '{node}': expected "
+        f"{_type_label(want)} like {want!r}, got {value!r}"
+    )
+    if isinstance(want, bool):
+        if not isinstance(value, bool):
+            raise bad
+        return value
+    if isinstance(want, float):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise bad
+        return float(value)
+    if isinstance(want, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad
+        return value
+    if isinstance(want, str):
+        if not isinstance(value, str):
+            raise bad
+        return value
+    if isinstance(want, list | tuple):
+        if not isinstance(value, list | tuple) or isinstance(value, str):
+            raise bad
+        items = list(value)
+        if want and isinstance(want[0], str):
+            if not all(isinstance(v, str) for v in items):
+                raise bad
+            return items
+        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in items):
+            raise bad
+        return [float(v) for v in items]
+    raise TypeError(f"ParamSpec {spec.name}: unsupported default type {type(want).__name__}")
+
+
+def _type_label(value: Any) -> str:
+    if isinstance(value, bool):
+        return "a bool (true/false)"
+    if isinstance(value, float):
+        return "a number"
+    if isinstance(value, int):
+        return "an integer"
+    if isinstance(value, str):
+        return "a string"
+    if value and isinstance(value[0], str):
+        return "a list of strings"
+    return "a list of numbers"
+
+
+class HeliNode(Node):
+    """An rclpy node with a checked parameter table and a start-up gate."""
+
+    #: Subclasses list their parameters here.
+    PARAMS: tuple[ParamSpec, ...] = ()
+    #: Parameters whose defaults are known only after start-up (e.g. from the scenario):
+    #: their names count as known at once, :meth:`declare_late` declares them.
+    LATE_PARAM_NAMES: tuple[str, ...] = ()
+
+    def __init__(self, node_name: str, **kwargs: Any) -> None:
+        super().__init__(
+            node_name, automatically_declare_parameters_from_overrides=True, **kwargs
+        )
+        self._declared_names: set[str] = set()
+        self._dynamic: set[str] = set()
+        self.params: dict[str, Any] = self._declare_checked(self.PARAMS + COMMON_PARAMS)
+        self.gate = StartupGate()
+        self._stop_requested = False
+        self._exit_code = EXIT_OK
+        self._dynamic |= {p.name for p in self.PARAMS if p.dynamic}
+        self._own_publishers: list[Publisher] = []
+
+    # -- parameters ---------------------------------------------------------------------------
+    def _declare_checked(self, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+        known = {s.name for s in specs} | set(self.LATE_PARAM_NAMES)
+        given = set(self.list_parameters([], 0).names)
+        unknown = sorted(given - known - BUILTIN_PARAMETERS - self._declared_names)
+        self._declared_names |= {s.name for s in specs}
+        if unknown:
+            raise NodeConfigError(
+                f"unknown parameter{'s' if len(unknown) > 1 else ''} "
+                f"{', '.join(repr(u) for u in unknown)} for node '{self.get_name()}'; "
+                f"known parameters: {', '.join(sorted(known))}"
+            )
+        values: dict[str, Any] = {}
+        for spec in specs:
+            if self.has_parameter(spec.name):
+                given_value = self.get_parameter(spec.name).value
+                self.undeclare_parameter(spec.name)
+                value = _coerce(spec, given_value, self.get_name())
+            else:
+                value = spec.default
+            if spec.check is not None and (reason := spec.check(value)) is not None:
+                raise NodeConfigError(
+                    f"parameter '{spec.name}' of node '{self.get_name()}': {reason}"
+                )
+            descriptor = ParameterDescriptor(
+                description=spec.description, read_only=not spec.dynamic
+            )
+            self.declare_parameter(spec.name, value, descriptor, ignore_override=True)
+            values[spec.name] = value
+        return values
+
+    def declare_late(self, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+        """Declare parameters of :data:`LATE_PARAM_NAMES` now; returns their values."""
+        stray = sorted({s.name for s in specs} - set(self.LATE_PARAM_NAMES))
+        if stray:
+            raise TypeError(f"declare_late: {stray} are not in LATE_PARAM_NAMES")
+        values = self._declare_checked(specs)
+        self.params.update(values)
+        self._dynamic |= {s.name for s in specs if s.dynamic}
+        return values
+
+    def watch_dynamic_parameters(
+        self, apply: Callable[[dict[str, Any]], str | None]
+    ) -> None:
+        """Route changes of dynamic parameters to ``apply(changes) -> reason or None``.
+
+        Read-only parameters are refused by rclpy itself; ``apply`` validates the rest and
+        returns a reason to refuse the whole set, or None to accept it.
+        """
+
+        def callback(parameters: list[Any]) -> SetParametersResult:
+            changes = {}
+            for p in parameters:
+                if p.name in BUILTIN_PARAMETERS:
+                    continue
+                if p.name not in self._dynamic:
+                    return SetParametersResult(
+                        successful=False, reason=f"parameter '{p.name}' cannot change at run time"
+                    )
+                value = p.value
+                changes[p.name] = list(value) if isinstance(value, list | tuple) else value
+            if not changes:
+                return SetParametersResult(successful=True)
+            reason = apply(changes)
+            if reason is not None:
+                self.get_logger().warning(f"parameter change refused: {reason}")
+                return SetParametersResult(successful=False, reason=reason)
+            self.params.update(changes)
+            return SetParametersResult(successful=True)
+
+        self.add_on_set_parameters_callback(callback)
+
+    def publisher(self, msg_type: Any, topic: str, qos: Any, peers: int = 0) -> Publisher:
+        """Create a publisher that is flushed at exit and gated on ``peers`` subscribers."""
+        pub = self.create_publisher(msg_type, topic, qos)
+        self._own_publishers.append(pub)
+        self.gate.require(pub, peers)
+        return pub
+
+    # -- life cycle -----------------------------------------------------------------------------
+    def request_stop(self, exit_code: int = EXIT_OK) -> None:
+        """Leave the spin loop at the next turn with ``exit_code``."""
+        self._stop_requested = True
+        self._exit_code = max(self._exit_code, exit_code)
+
+    @property
+    def stop_requested(self) -> bool:
+        return self._stop_requested
+
+    @property
+    def exit_code(self) -> int:
+        return self._exit_code
+
+    def flush(self, timeout_s: float = 2.0) -> None:
+        """Wait until reliable subscribers acknowledged what was published (best effort)."""
+        deadline = time.monotonic() + timeout_s
+        for pub in self._own_publishers:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
+            # best effort: a publisher without reliable subscribers returns at once
+            with contextlib.suppress(Exception):
+                pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+
+    def on_stop(self) -> None:
+        """Hook called once before the node is destroyed (publish a final status here)."""
+
+
+def run_node(factory: Callable[[], HeliNode], argv: Sequence[str] | None,
+             tick: Callable[[HeliNode, Any], None] | None = None) -> int:
+    """Initialise rclpy with ``argv`` (``--ros-args`` included), build the node, spin, clean up.
+
+    SIGINT and SIGTERM end the loop cleanly: the node's ``on_stop`` runs, publishers are flushed,
+    the node is destroyed, rclpy shut down (in that order, see shared notes). A configuration
+    error prints one line naming the problem and returns :data:`EXIT_CONFIG`.
+    ``tick`` replaces the default ``spin_once`` turn (the lockstep plant drives its own loop).
+    """
+    args = list(sys.argv if argv is None else ["heli_node", *argv])
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = {"signal": None}
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        stop["signal"] = signum
+
+    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    node: HeliNode | None = None
+    executor: Any = None
+    code = EXIT_OK
+    try:
+        try:
+            node = factory()
+        except NodeConfigError as exc:
+            print(f"error: {exc}", file=sys.stderr, flush=True)
+            return EXIT_CONFIG
+        executor = make_executor(node.params["executor"])
+        executor.add_node(node)
+        while stop["signal"] is None and not node.stop_requested and rclpy.ok():
+            if tick is None:
+                executor.spin_once(timeout_sec=0.05)
+            else:
+                tick(node, executor)
+        code = node.exit_code
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            try:
+                node.on_stop()
+                node.flush()
+            except Exception as exc:  # never let clean-up hide the exit
+                print(f"warning: clean-up of {node.get_name()}: {exc}", file=sys.stderr)
+            if executor is not None:
+                executor.remove_node(node)
+            node.destroy_node()
+        if executor is not None:
+            executor.shutdown()
+        if rclpy.ok():
+            rclpy.shutdown()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return code

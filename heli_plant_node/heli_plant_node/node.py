@@ -1,0 +1,354 @@
+"""The plant node: steps the scenario's plant once per tick and publishes what it sees.
+
+Thin by design: the plant, its noise and the draw order live in :class:`PlantHarness` (built by
+the MPC study's ``build_harness(scenario)``, the very same object the in-process study uses), the
+message contract in :mod:`heli_msgs_py.convert`. This node holds the parameters and the tick loop.
+
+Per tick k (t_k = k dt, dt = 1/Omega):
+  1. z_k = harness.measure(); publish /heli/measurement z_k, /clock = t_k, /heli/state x_k (and
+     /diagnostics), all stamped t_k -- the measurement first, so the MPC starts at once;
+  2. obtain u_k, the command stamped t_k (zero-order hold over [t_k, t_k+1));
+  3. harness.advance(u_k); k += 1.
+
+Modes (parameter ``mode``):
+- ``lockstep``: step 2 waits for the command whose stamp equals t_k (the explicit handshake of
+  the brief; /clock is no barrier since rclpy reads it best effort). Deterministic, as fast as
+  the stack goes. A command that does not come within ``command_timeout_s`` ends the node with
+  exit code 3.
+- ``realtime``: a steady wall timer ticks at 27 Hz x ``rate``. At tick k+1 the node applies the
+  command stamped t_k if it has arrived; otherwise it keeps the previous command and counts a
+  missed deadline. Measurement-to-command latency (wall time from publishing z_k to receiving
+  the command stamped t_k) is kept for every tick.
+
+Start-up: with ``wait_for_peers`` the first tick waits until the MPC and reference nodes (and the
+recorder, with ``recording``) subscribe to the measurement, and the recorder to state, clock and
+diagnostics.
+At the end (``duration``, or the scenario's) the node writes ``stats_file`` (JSON) if asked,
+flushes its publishers and exits 0.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from heli_msgs_py.node_base import (
+    EXIT_CONFIG,
+    EXIT_RUNTIME,
+    HeliNode,
+    NodeConfigError,
+    ParamSpec,
+    non_negative,
+    one_of,
+    positive,
+    run_node,
+)
+from heli_msgs_py.qos import profile
+from heli_msgs_py.scenario_io import ScenarioLoadError, apply_overrides, load_checked
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+
+from heli_msgs_py import convert, topics
+from heli_plant_node.states import N_INPUTS
+
+NODE_NAME = "heli_plant"
+
+
+class PlantNode(HeliNode):
+    """Publishes state, measurement and /clock per tick; applies the command (see module doc)."""
+
+    PARAMS = (
+        ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
+        ParamSpec("mode", "lockstep", "lockstep | realtime", one_of("lockstep", "realtime")),
+        ParamSpec("rate", 1.0, "realtime: ticks at 27 Hz x rate (simulated s per wall s)",
+                  positive),
+        ParamSpec("duration", 0.0, "simulated seconds to run; 0 = the scenario's duration",
+                  non_negative),
+        ParamSpec("seed", -1, "noise seed; -1 = the scenario's"),
+        ParamSpec("wait_for_peers", True,
+                  "before tick 0 wait for the MPC and reference nodes to subscribe"),
+        ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
+        ParamSpec("startup_timeout_s", 60.0, "give up when peers have not come by then", positive),
+        ParamSpec("command_timeout_s", 10.0,
+                  "lockstep: give up when the command for t_k has not come by then", positive),
+        ParamSpec("stats_file", "", "write a JSON run summary here at exit ('' = none)"),
+        ParamSpec("diagnostics_every", 1, "publish /diagnostics every N ticks (0 = never)",
+                  non_negative),
+    )
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        p = self.params
+        try:
+            scenario = apply_overrides(
+                load_checked(p["scenario"]), duration=p["duration"], seed=p["seed"]
+            )
+        except ScenarioLoadError as exc:
+            raise NodeConfigError(str(exc)) from None
+        try:
+            from heli_mpc_node.study import build_harness
+
+            self.harness = build_harness(scenario)
+        except Exception as exc:  # the factories raise their own errors with a reason
+            raise NodeConfigError(
+                f"cannot build the plant of scenario {p['scenario']!r}: {exc}"
+            ) from None
+        self.scenario = scenario
+        self.dt = float(self.harness.dt)
+        self.n_ticks = int(round(float(scenario.duration) / self.dt))
+        self.lockstep = p["mode"] == "lockstep"
+        rec = 1 if p["recording"] else 0
+        peers = p["wait_for_peers"]
+        # /clock: only the recorder is waited for (the nodes work from stamps, not the clock)
+        self.pub_clock = self.publisher(ClockMsg, topics.CLOCK, profile(topics.CLOCK),
+                                        peers=rec if peers else 0)
+        self.pub_state = self.publisher(JointState, topics.STATE, profile(topics.STATE),
+                                        peers=rec if peers else 0)
+        self.pub_meas = self.publisher(JointState, topics.MEASUREMENT,
+                                       profile(topics.MEASUREMENT),
+                                       peers=(2 + rec) if peers else 0)
+        self.pub_diag = self.publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                       profile(topics.DIAGNOSTICS), peers=rec if peers else 0)
+        self.create_subscription(JointState, topics.COMMAND, self._on_command,
+                                 profile(topics.COMMAND))
+        # tick bookkeeping
+        self.k = 0
+        self.t_ns = 0  # stamp of the current tick
+        self.awaiting = False  # measurement k published, command k not yet applied
+        self.sent_wall = 0.0
+        self.command: np.ndarray | None = None  # command stamped t_k, once received
+        self.held = _initial_command(self.harness)  # what a missed deadline keeps applying
+        self.missed = 0
+        self.rejected = 0
+        self.last_rejection = ""
+        self.latencies_s: list[float] = []
+        self.started_wall = time.monotonic()
+        self.run_wall_start = math.nan
+        self.run_wall_end = 0.0
+        self.finished = False
+        self._timer = None
+        if not self.lockstep:
+            steady = Clock(clock_type=ClockType.STEADY_TIME)
+            self._gate_timer = self.create_timer(0.01, self._realtime_start, clock=steady)
+        self.get_logger().info(
+            f"scenario {p['scenario']!r}: {self.n_ticks} ticks of {self.dt:.6f} s, mode "
+            f"{p['mode']}" + (f" x{p['rate']}" if not self.lockstep else "")
+        )
+
+    # -- messages --------------------------------------------------------------------------------
+    def _on_command(self, msg: Any) -> None:
+        try:
+            cmd = convert.parse_command(msg)
+        except convert.MessageError as exc:
+            self.rejected += 1
+            self.last_rejection = str(exc)
+            self.get_logger().warning(f"command rejected: {exc}")
+            # a command for the awaited tick that breaks the contract: hold the last input
+            if self.awaiting and convert.stamp_to_ns(msg.header.stamp) == self.t_ns:
+                self.command = self.held.copy()
+            return
+        if not self.awaiting or cmd.stamp_ns != self.t_ns:
+            return  # late (real time: already counted as missed) or stray
+        self.latencies_s.append(time.monotonic() - self.sent_wall)
+        self.command = cmd.values
+
+    def _publish_tick(self) -> None:
+        """Step 1 of the tick: measure and publish everything stamped t_k."""
+        self.t_ns = convert.seconds_to_ns(self.k * self.dt)
+        stamp = convert.ns_to_stamp(self.t_ns)
+        z = self.harness.measure()
+        self.command = None
+        self.awaiting = True
+        # the measurement first: the MPC starts while the rest is published
+        msg = convert.measurement_msg(z, stamp)
+        self.sent_wall = time.monotonic()
+        self.pub_meas.publish(msg)
+        self.pub_clock.publish(convert.clock_msg(stamp))
+        self.pub_state.publish(convert.state_msg(self.harness.plant.state, stamp))
+        every = self.params["diagnostics_every"]
+        if every and self.k % every == 0:
+            self.pub_diag.publish(convert.diagnostic_array(stamp, [self._status()]))
+
+    def _advance(self, u: np.ndarray) -> None:
+        """Step 3 of the tick: apply u over [t_k, t_k+1)."""
+        self.harness.advance(u)
+        self.held = np.array(u, dtype=float)
+        self.awaiting = False
+        self.k += 1
+        if self.k >= self.n_ticks:
+            self._finish()
+
+    def _status(self) -> Any:
+        level = convert.OK
+        message = f"tick {self.k}/{self.n_ticks}"
+        if self.missed or self.rejected:
+            level = convert.WARN
+            message += f", {self.missed} missed deadlines, {self.rejected} rejected commands"
+        values: dict[str, Any] = {
+            "tick": self.k,
+            "ticks": self.n_ticks,
+            "sim_time_s": self.k * self.dt,
+            "mode": self.params["mode"],
+            "rate": self.params["rate"],
+            "missed_deadlines": self.missed,
+            "rejected_commands": self.rejected,
+        }
+        if self.latencies_s:
+            values["latency_last_s"] = self.latencies_s[-1]
+        if self.last_rejection:
+            values["last_rejection"] = self.last_rejection
+        return convert.diagnostic_status(NODE_NAME, values, level, message, hardware_id="sim")
+
+    # -- lockstep ----------------------------------------------------------------------------
+    def lockstep_turn(self, executor: SingleThreadedExecutor) -> None:
+        """One turn of the lockstep loop (called by run_node in place of spin_once)."""
+        if not self.gate.opened:
+            executor.spin_once(timeout_sec=0.02)
+            self._check_startup()
+            return
+        if not self.awaiting:
+            if self.k == 0:
+                self.run_wall_start = time.monotonic()
+            self._publish_tick()
+        executor.spin_once(timeout_sec=0.05)
+        if self.command is not None:
+            self._advance(self.command)
+        elif time.monotonic() - self.sent_wall > self.params["command_timeout_s"]:
+            self.get_logger().error(
+                f"lockstep: no command stamped t={self.t_ns * 1e-9:.6f} s (tick {self.k}) "
+                f"within {self.params['command_timeout_s']} s; is the MPC node running?"
+            )
+            self.request_stop(EXIT_RUNTIME)
+
+    def _check_startup(self) -> None:
+        if self.gate.ready():
+            self.get_logger().info("peers subscribed; starting")
+            return
+        if time.monotonic() - self.started_wall > self.params["startup_timeout_s"]:
+            self.get_logger().error(
+                "start-up: peers did not subscribe within "
+                f"{self.params['startup_timeout_s']} s: {', '.join(self.gate.missing())}"
+            )
+            self.request_stop(EXIT_RUNTIME)
+
+    # -- real time --------------------------------------------------------------------------
+    def _realtime_start(self) -> None:
+        self._check_startup()
+        if not self.gate.opened or self._timer is not None:
+            return
+        self._gate_timer.cancel()
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        period = self.dt / self.params["rate"]
+        self.run_wall_start = time.monotonic()
+        self._publish_tick()
+        self._timer = self.create_timer(period, self._realtime_tick, clock=steady)
+
+    def _realtime_tick(self) -> None:
+        if self.finished:
+            return
+        if self.command is None:
+            self.missed += 1
+            u = self.held
+        else:
+            u = self.command
+        self._advance(u)
+        if not self.finished:
+            self._publish_tick()
+
+    # -- end ---------------------------------------------------------------------------------
+    def _finish(self) -> None:
+        self.finished = True
+        self.awaiting = False
+        self.run_wall_end = time.monotonic()
+        if self._timer is not None:
+            self._timer.cancel()
+        stamp = convert.ns_to_stamp(convert.seconds_to_ns(self.k * self.dt))
+        self.pub_diag.publish(convert.diagnostic_array(stamp, [self._status()]))
+        self.get_logger().info(self.summary_line())
+        self.request_stop()
+
+    def stats(self) -> dict[str, Any]:
+        """The run summary written to ``stats_file``."""
+        lat = np.asarray(self.latencies_s, dtype=float)
+        wall = (self.run_wall_end or time.monotonic()) - self.run_wall_start
+        wall = wall if math.isfinite(wall) else 0.0
+        sim = self.k * self.dt
+        return {
+            "node": NODE_NAME,
+            "mode": self.params["mode"],
+            "rate": self.params["rate"],
+            "ticks": self.k,
+            "ticks_planned": self.n_ticks,
+            "finished": self.finished,
+            "dt_s": self.dt,
+            "sim_time_s": sim,
+            "wall_time_s": wall,
+            "speed_x_realtime": sim / wall if wall > 0 else math.nan,
+            "missed_deadlines": self.missed,
+            "rejected_commands": self.rejected,
+            "latency_count": int(lat.size),
+            "latency_median_s": float(np.median(lat)) if lat.size else math.nan,
+            "latency_p99_s": float(np.percentile(lat, 99)) if lat.size else math.nan,
+            "latency_max_s": float(lat.max()) if lat.size else math.nan,
+        }
+
+    def summary_line(self) -> str:
+        s = self.stats()
+        return (
+            f"done: {s['ticks']}/{s['ticks_planned']} ticks, {s['sim_time_s']:.3f} s simulated in "
+            f"{s['wall_time_s']:.3f} s wall ({s['speed_x_realtime']:.1f}x real time), "
+            f"{s['missed_deadlines']} missed deadlines, latency median "
+            f"{s['latency_median_s'] * 1e3:.3f} ms p99 {s['latency_p99_s'] * 1e3:.3f} ms"
+        )
+
+    def on_stop(self) -> None:
+        if not self.finished:
+            self.run_wall_end = time.monotonic()
+            self.get_logger().info(f"stopped at tick {self.k}/{self.n_ticks}")
+        path = self.params["stats_file"]
+        if path:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            Path(path).write_text(json.dumps(self.stats(), indent=2) + "\n")
+
+
+def _initial_command(harness: Any) -> np.ndarray:
+    """The input held before the first command arrives: the plant's trim input."""
+    plant = harness.plant
+    for owner in (plant, getattr(plant, "model", None), getattr(plant, "trim_result", None)):
+        u = getattr(owner, "u_trim", None)
+        if u is not None:
+            return np.array(u, dtype=float).reshape(N_INPUTS)
+    raise NodeConfigError("the plant exposes no u_trim to hold before the first command")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console script ``heli_plant_node [--ros-args ...]``."""
+    holder: dict[str, PlantNode] = {}
+
+    def factory() -> PlantNode:
+        holder["node"] = PlantNode()
+        return holder["node"]
+
+    def turn(node: HeliNode, executor: SingleThreadedExecutor) -> None:
+        assert isinstance(node, PlantNode)
+        if node.lockstep:
+            node.lockstep_turn(executor)
+        else:
+            executor.spin_once(timeout_sec=0.05)
+
+    return run_node(factory, argv, tick=turn)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
+
+__all__ = ["EXIT_CONFIG", "PlantNode", "main"]

@@ -21,7 +21,7 @@ parameters:
   segment_fraction_1: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds of R - e (paper eq. 8, n = 3, lengths unpublished)"}
   segment_fraction_2: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 0.0, unit: N m/rad, source: "unpublished; lag stiffness from hinge offset only"}
+  lag_spring: {value: 390000.0, unit: N m/rad, source: "unpublished; initial guess from the hover zeta_0 of eq. 25"}
   lag_damper: {value: 3300.0, unit: N m s/rad, source: "unpublished; initial guess ~20% critical"}
   bend_spring_1: {value: 400000.0, unit: N m/rad, source: "unpublished; initial guess"}
   bend_spring_2: {value: 200000.0, unit: N m/rad, source: "unpublished; initial guess"}
@@ -41,6 +41,7 @@ parameters:
   fuselage_cd_friction: {value: 0.08, unit: "-", source: "unpublished; initial guess"}
   fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
+  fuselage_lift_sign: {value: 1.0, unit: "-", source: "slender-body theory (Munk): V_1 = axial flow speed"}
   tail_thrust_gain: {value: 35000.0, unit: N/rad, source: "unpublished; initial guess"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}

@@ -5,9 +5,12 @@ Profile R_f(s) = 2 d (sqrt(s/l) - s/l) (eq. 13), s from the nose along the fusel
 V = -(V_A + omega x r_AS) + [0, 0, k lambda_0] (eqs. 14-15) with k = fuselage_downwash_factor:
 air moving down past the fuselage gives a download (the physical sign; model_data.md note 4).
 
-Decision on eq. 12's slender-body lift term: we use V_1 = the axial flow speed from nose to tail
-(-V . x_A), so that the forebody (dR_f/ds > 0) is pushed along the crossflow, the classical
-destabilising Munk moment; the printed formula leaves the sign of V_1 open.
+Decision on eq. 12's slender-body lift term: with fuselage_lift_sign = +1 we use V_1 = the axial
+flow speed from nose to tail (-V . x_A), so that the forebody (dR_f/ds > 0) is pushed along the
+crossflow: the classical destabilising Munk moment.  With -1, V_1 is the parallel component of the
+local air velocity V exactly as eq. 12 is printed, which reverses the term (a stabilising moment);
+the `paper` configuration uses the literal form, since the paper's 80 kt modes are all stable with
+no fin or tailplane in its model (Table 1).
 
 Quadrature: the substitution s = l t^2 removes the square root, R_f = 2 d (t - t^2) and
 ds = 2 l t dt, so the integrands are smooth in t; Gauss-Legendre with 10 nodes on t in [0, 1].
@@ -20,6 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 from .params import HelicopterParams
+from .rigid_body import cross
 
 N_NODES = 10
 
@@ -47,7 +51,7 @@ def fuselage_loads(
     r_as, ds, rf, rf_drf = _nodes(params)
     rho = params.air_density
     lam = np.atleast_1d(np.asarray(lambda0, dtype=float))
-    kin = vel[None, :] + np.cross(omega[None, :], r_as)  # (n, 3)
+    kin = vel[None, :] + cross(omega[None, :], r_as)  # (n, 3)
     air = -kin[None, :, :] + np.zeros((lam.size, 1, 3))
     air[:, :, 2] += params.fuselage_downwash_factor * lam[:, None]
     v1 = air[:, :, 0]
@@ -55,7 +59,13 @@ def fuselage_loads(
     v_perp[:, :, 0] = 0.0
     speed = np.linalg.norm(air, axis=-1)
     perp = np.linalg.norm(v_perp, axis=-1)
-    lift = rho * v_perp * (-v1)[..., None] * (2.0 * np.pi * rf_drf)[None, :, None]
+    lift = (
+        params.fuselage_lift_sign
+        * rho
+        * v_perp
+        * (-v1)[..., None]
+        * (2.0 * np.pi * rf_drf)[None, :, None]
+    )
     drag = (
         0.5
         * rho
@@ -66,7 +76,7 @@ def fuselage_loads(
     )
     df = lift + drag
     force = df.sum(axis=1)
-    moment = np.cross(r_as[None, :, :], df).sum(axis=1)
+    moment = cross(r_as[None, :, :], df).sum(axis=1)
     return force, moment
 
 

@@ -35,7 +35,7 @@ from . import inflow as inflow_mod
 from .errors import ConfigError, ModelError
 from .fuselage import fuselage_loads
 from .params import HelicopterParams
-from .rigid_body import euler_rates, gravity_body, skew
+from .rigid_body import cross, euler_rates, gravity_body, skew
 from .rotor import (
     N_BLADES,
     N_DOF,
@@ -93,6 +93,8 @@ class Evaluation:
     chi: np.ndarray
     thrust: np.ndarray
     inflow_iterations: int
+    rotor_force: np.ndarray  # (K, 3) aerodynamic force on the blades, body axes
+    rotor_moment: np.ndarray  # (K, 3) its moment about the cg
 
 
 def _unpack_rotor(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -143,14 +145,18 @@ def evaluate(
         )
     else:
         lam = np.full(n_lam, float(lambda_guess))
+    # secant iteration (the residual is smooth and nearly quadratic in lambda_0)
+    lam_prev = lam * (1.0 + 1e-3) + 1e-3
+    res_prev, _ = residual(lam_prev)
     it = 0
     for it in range(1, 60):  # noqa: B007 (it is reported)
         res, _ = residual(lam)
-        h = 1e-6 * (1.0 + np.abs(lam))
-        res_h, _ = residual(lam + h)
-        step = res * h / (res_h - res)
+        denom = res - res_prev
+        safe = np.where(denom == 0.0, 1.0, denom)
+        step = np.where(denom == 0.0, 0.0, res * (lam - lam_prev) / safe)
+        lam_prev, res_prev = lam, res
         lam = lam - np.clip(step, -0.5 * (np.abs(lam) + 1.0), 0.5 * (np.abs(lam) + 1.0))
-        if np.all(np.abs(step) < 1e-13 * (1.0 + np.abs(lam))):
+        if np.all(np.abs(step) < 1e-12 * (1.0 + np.abs(lam))):
             break
     else:
         raise ModelError(
@@ -166,7 +172,8 @@ def evaluate(
     for b in range(N_BLADES):
         G[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] = gq[:, b]
     dm = geo.dm[None, None, :, None]
-    f_pt = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot) - dm * kin.a_rest
+    f_aero = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot)
+    f_pt = f_aero - dm * kin.a_rest
     M = np.einsum("p,kbpil,kbpim->klm", geo.dm, G, G)
     F = np.einsum("kbpil,kbpi->kl", G, f_pt)
 
@@ -193,9 +200,9 @@ def evaluate(
     Gc[:, 3:6] = -skew(c)
     M[:, :6, :6] += mp.fuselage_mass * Gc.T @ Gc
     M[:, 3:6, 3:6] += mp.fuselage_inertia
-    a_c = np.cross(w_b, vel) + np.cross(w_b, np.cross(w_b, c))
+    a_c = cross(w_b, vel) + cross(w_b, cross(w_b, c))
     F[:, :6] -= mp.fuselage_mass * Gc.T @ a_c
-    F[:, 3:6] -= np.cross(w_b, mp.fuselage_inertia @ w_b)
+    F[:, 3:6] -= cross(w_b, mp.fuselage_inertia @ w_b)
     F[:, 0:3] += params.mass * gravity_body(phi, theta, params.gravity)
     lam_k = np.broadcast_to(lam, (K,))
     f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_k)
@@ -222,7 +229,11 @@ def evaluate(
     rot[..., 1] = qdd_mb
     if average:
         xdot = xdot.mean(axis=0)
-    return Evaluation(xdot, lam, np.atleast_1d(lamc), np.atleast_1d(chi), thrust, it)
+    rotor_force = f_aero.sum(axis=(1, 2))
+    rotor_moment = cross(kin.r, f_aero).sum(axis=(1, 2))
+    return Evaluation(
+        xdot, lam, np.atleast_1d(lamc), np.atleast_1d(chi), thrust, it, rotor_force, rotor_moment
+    )
 
 
 def azimuths(params: HelicopterParams) -> np.ndarray:

@@ -38,6 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from .params import HelicopterParams
+from .rigid_body import cross
 
 N_BLADES = 4
 N_DOF = 4  # per blade: beta, zeta, beta2, beta3 (the order of states.py)
@@ -199,14 +200,14 @@ def kinematics(
     r_rel_d = np.einsum("kbij,kbpj->kbpi", E, p_dot)
     a_rel = np.einsum("kbij,kbpj->kbpi", E, ell_dd + cor)
     w = omega_b
-    v = vel + np.cross(w, r) + r_rel_d
-    a_rest = np.cross(w, vel) + np.cross(w, np.cross(w, r)) + 2.0 * np.cross(w, r_rel_d) + a_rel
+    v = vel + cross(w, r) + r_rel_d
+    a_rest = cross(w, vel) + cross(w, cross(w, r)) + 2.0 * cross(w, r_rel_d) + a_rel
     # section unit vectors of each point's segment (rotating basis)
     segs = geo.seg
     cbp, sbp = cb[:, :, segs], sb[:, :, segs]
     czp, szp = np.broadcast_to(cz, cbp.shape), np.broadcast_to(sz, cbp.shape)
     t_hat = np.stack([cbp * szp, czp, sbp * szp], -1)
-    n_hat = np.cross(d[:, :, segs, :], t_hat)
+    n_hat = cross(d[:, :, segs, :], t_hat)
     return BladeKinematics(E, r, v, a_rest, J, t_hat, n_hat, psi_i, p[..., 0])
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .params import HelicopterParams
+from .rigid_body import cross
 
 
 def tail_rotor_position(params: HelicopterParams) -> np.ndarray:
@@ -29,13 +30,13 @@ def tail_loads(
     rho = params.air_density
     r_t = tail_rotor_position(params)
     thrust = np.array([0.0, params.tail_thrust_gain * theta_t, 0.0])
-    v_t = -(vel + np.cross(omega, r_t))
+    v_t = -(vel + cross(omega, r_t))
     drag = 0.5 * rho * np.linalg.norm(v_t) * v_t * params.tail_hub_drag_area
     force = thrust + drag
-    moment = np.cross(r_t, force)
+    moment = cross(r_t, force)
     if params.tailplane_area > 0:
         r_tp = np.array([-params.tailplane_arm, 0.0, 0.0])
-        v = -(vel + np.cross(omega, r_tp))
+        v = -(vel + cross(omega, r_tp))
         f = np.array(
             [
                 0.0,
@@ -44,13 +45,13 @@ def tail_loads(
             ]
         )
         force = force + f
-        moment = moment + np.cross(r_tp, f)
+        moment = moment + cross(r_tp, f)
     if params.fin_area > 0:
         r_fn = np.array([-params.fin_arm, 0.0, -params.fin_height])
-        v = -(vel + np.cross(omega, r_fn))
+        v = -(vel + cross(omega, r_fn))
         f = np.array(
             [0.0, 0.5 * rho * params.fin_area * params.fin_lift_slope * abs(v[0]) * v[1], 0.0]
         )
         force = force + f
-        moment = moment + np.cross(r_fn, f)
+        moment = moment + cross(r_fn, f)
     return force, moment

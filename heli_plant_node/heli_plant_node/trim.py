@@ -217,6 +217,24 @@ def _check_physical(params, cond, z) -> None:
 
 
 _CACHE: dict = {}
+_POINTS: dict = {}  # continuation points: (params, condition) -> unknowns
+
+
+def initial_guess() -> np.ndarray:
+    """A generic starting point of the 22 trim unknowns (hover-like)."""
+    return _initial_guess()
+
+
+def solve_trim(
+    params: HelicopterParams, condition: str | FlightCondition, guess: np.ndarray
+) -> tuple[TrimResult, np.ndarray]:
+    """Trim from a given starting vector (no continuation); returns (result, unknowns)."""
+    cond = FlightCondition.parse(condition)
+    z, n, it = _newton(params, cond, np.array(guess, dtype=float))
+    if n > TOLERANCE:
+        raise TrimError(f"{cond.label()}: trim did not converge (scaled residual {n:.2e})")
+    _check_physical(params, cond, z)
+    return _result(params, cond, z, n, it), z
 
 
 def trim(params: HelicopterParams, condition: str | FlightCondition = "hover") -> TrimResult:
@@ -227,11 +245,16 @@ def trim(params: HelicopterParams, condition: str | FlightCondition = "hover") -
     if key in _CACHE:
         return _CACHE[key]
     # continuation in speed from hover (and then in turn rate / flight-path angle)
-    steps = [params.hover_speed] + list(np.arange(10.0, V / KNOT, 10.0) * KNOT) + [V]
+    steps = [params.hover_speed] + list(np.arange(20.0, V / KNOT, 20.0) * KNOT) + [V]
     steps = sorted({max(s, params.hover_speed) for s in steps if s <= V} | {V})
     z = _initial_guess()
     total = 0
     path = [FlightCondition("level", s) for s in steps]
+    # resume from the fastest level-flight point already solved for these parameters
+    done = [i for i, c in enumerate(path) if (params, c) in _POINTS]
+    if done:
+        z = _POINTS[(params, path[done[-1]])].copy()
+        path = path[done[-1] + 1 :] or path[-1:]
     if cond.kind == "turn":
         path += [
             FlightCondition("turn", V, cond.turn_rate * f, cond.flight_path_angle * f)
@@ -247,9 +270,16 @@ def trim(params: HelicopterParams, condition: str | FlightCondition = "hover") -
                 "this model can trim"
             )
         _check_physical(params, cond, z)
+        _POINTS[(params, c)] = z.copy()
+    result = _result(params, cond, z, n, total)
+    _CACHE[key] = result
+    return result
+
+
+def _result(params, cond, z, n, total) -> TrimResult:
     x, u = state_from(params, cond, z)
     ev = model.evaluate(params, x, u, model.azimuths(params), average=True)
-    result = TrimResult(
+    return TrimResult(
         condition=cond,
         x_trim=x,
         u_trim=u.copy(),
@@ -262,6 +292,5 @@ def trim(params: HelicopterParams, condition: str | FlightCondition = "hover") -
         residual=float(n),
         iterations=total,
         config=params.name,
+        extra={"unknowns": z.copy()},
     )
-    _CACHE[key] = result
-    return result

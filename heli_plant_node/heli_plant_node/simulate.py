@@ -1,0 +1,94 @@
+"""Nonlinear plant: the periodic 41-state model, fixed-step RK4 (implements plant.Plant).
+
+One tick is 1 rad of rotor azimuth (dt = 1/Omega); each tick is split into ``substeps`` classical
+Runge-Kutta steps of the periodic model :func:`model.evaluate` at the current rotor azimuth psi
+(psi advances by Omega h per step).  The input is held over the tick (zero-order hold).  RK4's
+stability bound |lambda h| < 2.8 on the fastest rotor modes (flapwise bending, a few per rev in
+the fixed frame) needs h <= 1/2 rad; 4 substeps (h = 0.25 rad) is the default and
+tests/model/test_simulate.py shows the 4th-order convergence.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import model
+from .errors import ModelError
+from .params import HelicopterParams
+from .states import N_INPUTS, N_STATES
+from .trim import TrimResult
+
+
+class NonlinearPlant:
+    """The nonlinear model as a plant stepped once per tick (see module docstring)."""
+
+    def __init__(
+        self, params: HelicopterParams, trim_result: TrimResult, substeps: int = 4
+    ) -> None:
+        if int(substeps) < 1:
+            raise ModelError(f"substeps: must be >= 1, got {substeps}")
+        self.params = params
+        self.trim = trim_result
+        self.substeps = int(substeps)
+        self._dt = 1.0 / params.omega
+        self._x = np.array(trim_result.x_trim, dtype=float)
+        self._psi = 0.0
+        self._lam = float(trim_result.inflow["lambda0"])
+        self.evaluations = 0
+
+    @property
+    def dt(self) -> float:
+        return self._dt
+
+    @property
+    def state(self) -> np.ndarray:
+        return self._x.copy()
+
+    @property
+    def deviation(self) -> np.ndarray:
+        return self._x - self.trim.x_trim
+
+    @property
+    def azimuth(self) -> float:
+        """Rotor azimuth of blade 1 (rad, wrapped to [0, 2 pi))."""
+        return self._psi % (2.0 * np.pi)
+
+    def reset(self, deviation: np.ndarray | None = None) -> None:
+        self._x = np.array(self.trim.x_trim, dtype=float)
+        if deviation is not None:
+            d = np.asarray(deviation, dtype=float)
+            if d.shape != (N_STATES,):
+                raise ModelError(f"reset: deviation must have {N_STATES} entries, got {d.shape}")
+            self._x = self._x + d
+        self._psi = 0.0
+        self._lam = float(self.trim.inflow["lambda0"])
+
+    def _f(self, x: np.ndarray, u: np.ndarray, psi: float) -> np.ndarray:
+        ev = model.evaluate(
+            self.params, x, u, np.array([psi]), average=False, lambda_guess=self._lam
+        )
+        self._lam = float(ev.lambda0[0])
+        self.evaluations += 1
+        return ev.xdot[0]
+
+    def step(self, u_abs: np.ndarray) -> None:
+        """Advance one tick (1 rad of azimuth) with u_abs held."""
+        u = np.asarray(u_abs, dtype=float)
+        if u.shape != (N_INPUTS,) or not np.all(np.isfinite(u)):
+            raise ModelError(f"step: input must be {N_INPUTS} finite angles, got {u}")
+        h = self._dt / self.substeps
+        dpsi = self.params.omega * h
+        x, psi = self._x, self._psi
+        for _ in range(self.substeps):
+            k1 = self._f(x, u, psi)
+            k2 = self._f(x + 0.5 * h * k1, u, psi + 0.5 * dpsi)
+            k3 = self._f(x + 0.5 * h * k2, u, psi + 0.5 * dpsi)
+            k4 = self._f(x + h * k3, u, psi + dpsi)
+            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            psi += dpsi
+        if not np.all(np.isfinite(x)):
+            raise ModelError("simulation diverged (non-finite state); reduce the input or substeps")
+        self._x, self._psi = x, psi
+
+    def perturb(self, w: np.ndarray) -> None:
+        self._x = self._x + np.asarray(w, dtype=float)

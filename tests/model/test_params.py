@@ -1,0 +1,70 @@
+"""Configuration loading and validation (issue 3, build 1)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import yaml
+from heli_plant_node.errors import ConfigError
+from heli_plant_node.params import load_helicopter, resolve_config_path
+
+
+@pytest.mark.parametrize("name", ["paper", "padfield"])
+def test_named_configs_load_with_units_and_sources(name):
+    p = load_helicopter(name)
+    assert p.radius == 7.5 and p.omega == 27.0 and p.n_blades == 4
+    raw = yaml.safe_load(resolve_config_path(name).read_text())["parameters"]
+    for key, entry in raw.items():
+        assert entry["unit"] and entry["source"], key
+    # Lock number from model_data.md: rho c a0 R^4 / I_beta = 9.371
+    assert p.lock_number == pytest.approx(9.371, abs=2e-3)
+
+
+def test_configs_differ_where_documented():
+    a, b = load_helicopter("paper"), load_helicopter("padfield")
+    assert a.wake_skew_gain == pytest.approx(15 * math.pi / 23, rel=1e-6)
+    assert b.wake_skew_gain == pytest.approx(15 * math.pi / 32, rel=1e-6)
+    assert a.shaft_tilt == 0.0 and b.shaft_tilt == pytest.approx(math.radians(5), rel=1e-5)
+    assert a.fin_area == 0.0 and b.fin_area > 0 and b.tailplane_area > 0
+
+
+def _write(tmp_path, mutate):
+    raw = yaml.safe_load(resolve_config_path("paper").read_text())
+    mutate(raw["parameters"])
+    path = tmp_path / "heli.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+@pytest.mark.parametrize(
+    "mutate, key",
+    [
+        (lambda p: p.update(rotor_r={"value": 1.0, "unit": "m", "source": "x"}), "rotor_r"),
+        (lambda p: p.pop("chord"), "chord"),
+        (lambda p: p["mass"].update(value=-5.0), "mass"),
+        (lambda p: p["lag_damper"].update(value=float("nan")), "lag_damper"),
+        (lambda p: p["Ixx"].update(value=float("inf")), "Ixx"),
+        (lambda p: p["radius"].update(value="big"), "radius"),
+        (lambda p: p["radius"].update(unit="ft"), "radius"),
+    ],
+)
+def test_bad_keys_are_rejected_by_name(tmp_path, mutate, key):
+    with pytest.raises(ConfigError, match=key):
+        load_helicopter(_write(tmp_path, mutate))
+
+
+def test_overrides_and_scaling():
+    p = load_helicopter("paper", lag_damper=1000.0)
+    assert p.lag_damper == 1000.0
+    with pytest.raises(ConfigError, match="nonsense"):
+        load_helicopter("paper", nonsense=1.0)
+    s = p.scaled(0.9)
+    assert s.mass == pytest.approx(0.9 * p.mass)
+    for k in ("Ixx", "Iyy", "Izz", "Ixz"):
+        assert getattr(s, k) == pytest.approx(0.9 * getattr(p, k))
+    assert s.flap_inertia == p.flap_inertia
+    with pytest.raises(ConfigError, match="mass_scale"):
+        p.scaled(-1.0)
+    with pytest.raises(ConfigError, match="no such file"):
+        load_helicopter("/nonexistent.yaml")

@@ -1,0 +1,164 @@
+"""Hand checks of each subsystem on its own (issue 3, "Must show", first bullet)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from heli_plant_node.fuselage import fuselage_loads, fuselage_planform_area
+from heli_plant_node.params import load_helicopter
+from heli_plant_node.rotor import (
+    geometry,
+    kinematics,
+    mbc_inverse,
+    mbc_matrices,
+    to_blades,
+)
+from heli_plant_node.tail import tail_loads, tail_rotor_position
+
+from heli_plant_node import model, trim
+
+KNOT = 0.514444
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_helicopter("paper")
+
+
+@pytest.fixture(scope="module")
+def hover(params):
+    return trim.trim(params, "hover")
+
+
+def test_multiblade_transform_round_trips(params):
+    geo = geometry(params)
+    rng = np.random.default_rng(1)
+    psi = rng.uniform(0, 2 * np.pi, 5)
+    T, T1, T2, _ = mbc_matrices(psi, geo)
+    q_mb, qd_mb = rng.normal(size=(4, 4)), rng.normal(size=(4, 4))
+    q, _ = to_blades(q_mb, qd_mb, params.omega, T, T1)
+    back = np.einsum("kcb,kbj->kjc", mbc_inverse(T), q)
+    np.testing.assert_allclose(back, np.broadcast_to(q_mb, back.shape), atol=1e-14)
+    np.testing.assert_allclose(mbc_inverse(T) @ T, np.broadcast_to(np.eye(4), T.shape), atol=1e-14)
+    # eq. 9 by hand for blade 3: psi_3 = psi - pi, (-1)^3 = -1
+    k = 0
+    ps3 = psi[k] - np.pi
+    expect = q_mb[:, 0] + q_mb[:, 1] * np.cos(ps3) + q_mb[:, 2] * np.sin(ps3) - q_mb[:, 3]
+    np.testing.assert_allclose(q[k, 2], expect, atol=1e-14)
+
+
+def test_point_kinematics_match_finite_differences(params):
+    """Velocity and acceleration (eq. 1) against differencing the inertial position in time."""
+    geo = geometry(params)
+    rng = np.random.default_rng(2)
+    q0, q1, q2 = (rng.normal(scale=s, size=(4, 4)) for s in (0.05, 0.5, 3.0))
+    w = np.array([0.2, -0.3, 0.4])
+    psi0 = 0.3
+
+    def at(t):
+        psi = np.array([psi0 + params.omega * t])
+        psi_i = psi[:, None] + geo.blade_offsets
+        q = (q0 + q1 * t + 0.5 * q2 * t * t)[None]
+        qd = (q1 + q2 * t)[None]
+        return kinematics(params, geo, np.zeros(3), w, q, qd, psi_i)
+
+    def inertial(t):  # body frame turning at constant w, cg fixed
+        th = np.linalg.norm(w) * t
+        k = w / np.linalg.norm(w)
+        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        R = np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+        return at(t).r[0] @ R.T
+
+    h = 1e-5  # FD truncation ~ h^2 Omega^3 r / 6 ~ 2e-6 m/s
+    v_fd = (inertial(h) - inertial(-h)) / (2 * h)
+    a_fd = (inertial(h) - 2 * inertial(0) + inertial(-h)) / h**2
+    k0 = at(0.0)
+    a = k0.a_rest[0] + np.einsum("bpij,bpjl,bl->bpi", k0.E[0][:, None], k0.J[0], q2)
+    np.testing.assert_allclose(k0.v[0], v_fd, rtol=0, atol=1e-5)
+    np.testing.assert_allclose(a, a_fd, rtol=0, atol=2e-3)
+    assert np.abs(a).max() > 1e3  # centripetal ~ Omega^2 R, so the check is tight
+
+
+def test_hover_thrust_balances_weight_and_fuselage_download(params, hover):
+    x = hover.x_trim
+    ev = model.evaluate(params, x, hover.u_trim, model.azimuths(params), average=True)
+    lam0 = ev.lambda0[0]
+    f_fus, _ = fuselage_loads(params, x[0:3], x[3:6], np.array([lam0]))
+    download = f_fus[0, 2]
+    weight = params.mass * params.gravity
+    assert download > 0.005 * weight  # a real download (positive z is down)
+    # vertical balance: rotor thrust = weight + download (tilts below 0.05 rad)
+    assert hover.inflow["thrust"] == pytest.approx(weight + download, rel=3e-3)
+    # and momentum theory (eq. 11) at 0.5 kt gives lambda_0 = sqrt(T / (2 rho A)) to 0.1%
+    assert lam0 == pytest.approx(np.sqrt(ev.thrust[0] / (2 * 1.225 * params.disc_area)), rel=1e-3)
+
+
+def test_tail_rotor_direction_and_torque_balance(params, hover):
+    f, m = tail_loads(params, np.zeros(3), np.zeros(3), 0.1)
+    assert f[1] == pytest.approx(0.1 * params.tail_thrust_gain)  # +y, starboard (eq. 16)
+    assert m[2] == pytest.approx(-params.tail_arm * f[1])  # nose left, against the rotor torque
+    assert np.allclose(tail_rotor_position(params), [-params.tail_arm, 0, -params.tail_height])
+    # hover trim: the rotor's aerodynamic yaw moment (about +z, nose right for an
+    # anticlockwise rotor) is cancelled by the tail rotor, fuselage and hub drag
+    x = hover.x_trim
+    ev = model.evaluate(params, x, hover.u_trim, model.azimuths(params), average=True)
+    q_rotor = ev.rotor_moment.mean(axis=0)[2]
+    f_t, m_t = tail_loads(params, x[0:3], x[3:6], hover.u_trim[3])
+    _, m_f = fuselage_loads(params, x[0:3], x[3:6], ev.lambda0)
+    assert q_rotor > 2.0e4  # about 30 kN m for the Puma in hover
+    assert q_rotor + m_t[2] + m_f[0, 2] == pytest.approx(0.0, abs=0.01 * q_rotor)
+
+
+def test_fuselage_drag_at_80kt_matches_the_closed_form(params):
+    V = 80 * KNOT
+    f, m = fuselage_loads(params, np.array([V, 0, 0]), np.zeros(3), np.array([0.0]))
+    # axial flow only: the lift term and pressure drag vanish; friction drag = q cdf (2/3) l d
+    q = 0.5 * params.air_density * V * V
+    expect = q * params.fuselage_cd_friction * fuselage_planform_area(params)
+    assert f[0, 0] == pytest.approx(-expect, rel=1e-4)
+    assert abs(f[0, 1]) < 1e-9 and abs(f[0, 2]) < 1e-9
+    # a body at incidence produces a lift couple (slender body, no net lift for uniform flow)
+    f2, m2 = fuselage_loads(params, np.array([V, 0, 0.05 * V]), np.zeros(3), np.array([0.0]))
+    lift_couple = m2[0, 1] - m[0, 1]
+    assert abs(lift_couple) > 1e3
+
+
+def _lag_block(params, hover):
+    """2x2 Jacobian of (zeta_0, zeta_0') in the averaged model at the hover trim."""
+    i = 9 + 8 * 1  # zeta_0
+    x0, u0 = hover.x_trim, hover.u_trim
+    J = np.empty((2, 2))
+    for col, j in enumerate((i, i + 1)):
+        h = 1e-5 if col == 0 else 1e-3
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += h
+        xm[j] -= h
+        d = model.averaged_derivatives(params, xp, u0) - model.averaged_derivatives(params, xm, u0)
+        J[:, col] = d[[i, i + 1]] / (2 * h)
+    return J
+
+
+def test_lag_damper_dissipates_energy(params, hover):
+    J_damped = _lag_block(params, hover)
+    J_free = _lag_block(params.replace(lag_damper=0.0), hover)
+    # the damper adds -C / I_eff to d(zeta_0')/d(zeta_0'): I_zeta = I_beta for a uniform blade,
+    # reduced by the coupling of collective lag with fuselage yaw (free airframe):
+    # I_eff = I_zeta - N I_zeta^2 / Izz
+    i_z = params.flap_inertia
+    i_eff = i_z - params.n_blades * i_z**2 / params.Izz
+    added = J_damped[1, 1] - J_free[1, 1]
+    assert added == pytest.approx(-params.lag_damper / i_eff, rel=0.08)
+    # energy 1/2 zeta'^2 + ... decays faster: eigenvalue real parts move left
+    assert np.linalg.eigvals(J_damped).real.max() < np.linalg.eigvals(J_free).real.max()
+
+
+def test_bending_springs_deflect_outward_under_lift(params, hover):
+    x = hover.x_trim
+    b0, b2, b3 = x[9], x[9 + 16], x[9 + 24]  # beta_0, beta2_0, beta3_0
+    assert b2 - b0 > 0 and b3 - b2 > 0  # delta_1, delta_2 > 0: tip bends up
+    # stiffer springs deflect less
+    stiff = params.replace(
+        bend_spring_1=10 * params.bend_spring_1, bend_spring_2=10 * params.bend_spring_2
+    )
+    t2 = trim.solve_trim(stiff, "hover", hover.extra["unknowns"])[0].x_trim
+    assert 0 < t2[9 + 24] - t2[9] < b3 - b0

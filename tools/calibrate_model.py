@@ -1,0 +1,185 @@
+"""Reproducible fit of the unpublished Puma values of the `paper` configuration.
+
+Fits (least squares, scipy.optimize.least_squares, log-parameters) the values nobody published
+(model_data.md "-" rows) to the paper's eq. 25 trims at hover and 80 kt, each residual divided by
+its tolerance (0.01 rad for controls/attitudes/flap, 0.005 rad for the small blade angles).
+Left out of the fit, with the reason (see tests/model/test_validation.py and the report):
+phi_A and beta_s in hover: the printed lateral trim implies a tail-rotor thrust of about 0.4 kN,
+a tenth of what the printed torque balance needs (model_data.md note 6), so no physical parameter
+set reaches both.
+
+Usage:  python tools/calibrate_model.py [--config paper] [--write] [--max-nfev N]
+With --write, the fitted values go into config/helicopter/puma_<config>.yaml with the source
+"calibrated: tools/calibrate_model.py (eq. 25 trims), residual ...".
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+
+import numpy as np
+import yaml
+from heli_plant_node.errors import ModelError
+from heli_plant_node.params import load_helicopter, resolve_config_path
+from heli_plant_node.targets import paper_file
+from scipy.optimize import least_squares
+
+from heli_plant_node import trim as trim_mod
+
+TARGETS_FILE = paper_file("validation_targets.yaml")
+#: fitted parameter -> (lower, upper) bounds
+FIT = {
+    "hub_x": (-0.5, 0.5),
+    "lag_spring": (1e3, 2e6),
+    "bend_spring_1": (2e4, 2e6),
+    "bend_spring_2": (2e4, 2e6),
+    "tail_thrust_gain": (5e3, 2e5),
+    "fuselage_cd_friction": (1e-3, 0.5),
+}
+LINEAR = {"hub_x"}
+#: eq. 24 names used as targets, with tolerance (rad or m/s)
+TARGETS = {
+    "hover": {
+        "theta_0": 0.01,
+        "theta_c": 0.01,
+        "theta_s": 0.01,
+        "theta_T": 0.01,
+        "theta_A": 0.01,
+        "beta_0": 0.01,
+        "beta_c": 0.01,
+        "beta2_0": 0.005,
+        "beta3_0": 0.005,
+        "zeta_0": 0.005,
+    },
+    "level_80kt": {
+        "theta_0": 0.01,
+        "theta_s": 0.01,
+        "theta_T": 0.01,
+        "theta_A": 0.01,
+        "beta_0": 0.01,
+        "beta_c": 0.01,
+        "beta2_0": 0.005,
+        "beta3_0": 0.005,
+        "zeta_0": 0.005,
+    },
+}
+CONDITIONS = {"hover": "hover", "level_80kt": "level:80kt"}
+
+
+def _targets() -> tuple[list[str], dict]:
+    data = yaml.safe_load(TARGETS_FILE.read_text())
+    return data["trim_unknowns"], data["trims"]
+
+
+class Fit:
+    def __init__(self, config: str) -> None:
+        self.config = config
+        self.base = load_helicopter(config)
+        self.names, self.trims = _targets()
+        self.guess: dict[str, np.ndarray] = {}
+        self.calls = 0
+
+    def to_params(self, v: np.ndarray):
+        values = {}
+        for (k, _), x in zip(FIT.items(), v):
+            values[k] = float(x) if k in LINEAR else float(np.exp(x))
+        return self.base.replace(**values)
+
+    def x0(self) -> np.ndarray:
+        return np.array(
+            [getattr(self.base, k) if k in LINEAR else np.log(getattr(self.base, k)) for k in FIT]
+        )
+
+    def bounds(self):
+        lo = [b[0] if k in LINEAR else np.log(b[0]) for k, b in FIT.items()]
+        hi = [b[1] if k in LINEAR else np.log(b[1]) for k, b in FIT.items()]
+        return np.array(lo), np.array(hi)
+
+    def trims_for(self, params) -> dict:
+        out = {}
+        for key, cond in CONDITIONS.items():
+            if key in self.guess:
+                res, z = trim_mod.solve_trim(params, cond, self.guess[key])
+            else:
+                trim_mod._CACHE.clear()
+                res = trim_mod.trim(params, cond)
+                z = res.extra["unknowns"]
+            self.guess[key] = z
+            out[key] = res
+        return out
+
+    def residuals(self, v: np.ndarray) -> np.ndarray:
+        self.calls += 1
+        params = self.to_params(v)
+        try:
+            results = self.trims_for(params)
+        except ModelError:
+            return np.full(sum(len(t) for t in TARGETS.values()), 1e3)
+        r = []
+        for key, tol in TARGETS.items():
+            ours = results[key].eq24_vector()
+            paper = np.array(self.trims[key])
+            for name, t in tol.items():
+                i = self.names.index(name)
+                r.append((ours[i] - paper[i]) / t)
+        return np.array(r)
+
+
+def write_yaml(config: str, values: dict, note: str) -> None:
+    path = resolve_config_path(config)
+    text = path.read_text()
+    for key, val in values.items():
+        line = re.search(rf"^  {key}: \{{.*\}}$", text, flags=re.M)
+        unit = yaml.safe_load(line.group(0))[key]["unit"]
+        new = f'  {key}: {{value: {val:.6g}, unit: "{unit}", source: "calibrated: {note}"}}'
+        text = text[: line.start()] + new + text[line.end() :]
+    path.write_text(text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", default="paper")
+    ap.add_argument("--write", action="store_true")
+    ap.add_argument("--max-nfev", type=int, default=60)
+    args = ap.parse_args(argv)
+    fit = Fit(args.config)
+    t0 = time.perf_counter()
+    r0 = fit.residuals(fit.x0())
+    sol = least_squares(
+        fit.residuals,
+        fit.x0(),
+        bounds=fit.bounds(),
+        diff_step=1e-3,
+        max_nfev=args.max_nfev,
+        x_scale=1.0,
+    )
+    params = fit.to_params(sol.x)
+    print(
+        f"calibration of {args.config}: {fit.calls} evaluations, {time.perf_counter() - t0:.1f} s"
+    )
+    print(
+        f"cost (sum of squared scaled residuals): start {np.sum(r0**2):.3f} -> {2 * sol.cost:.3f}"
+    )
+    values = {k: getattr(params, k) for k in FIT}
+    for k, v in values.items():
+        print(f"  {k:24s} {getattr(fit.base, k):12.6g} -> {v:12.6g}")
+    print("scaled residuals (ours - eq. 25) / tolerance:")
+    names = [f"{c}:{n}" for c, t in TARGETS.items() for n in t]
+    for n, r in zip(names, sol.fun):
+        print(f"  {n:22s} {r:+8.3f}")
+    if args.write:
+        rms = float(np.sqrt(np.mean(sol.fun**2)))
+        write_yaml(
+            args.config,
+            values,
+            f"tools/calibrate_model.py, eq. 25 trims, rms scaled residual {rms:.2f}",
+        )
+        print(f"written to {resolve_config_path(args.config)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

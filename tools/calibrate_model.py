@@ -134,7 +134,8 @@ def write_yaml(config: str, values: dict, note: str) -> None:
     for key, val in values.items():
         line = re.search(rf"^  {key}: \{{.*\}}$", text, flags=re.M)
         unit = yaml.safe_load(line.group(0))[key]["unit"]
-        new = f'  {key}: {{value: {val:.6g}, unit: "{unit}", source: "calibrated: {note}"}}'
+        num = repr(float(f"{val:.6g}"))  # always with a '.', so YAML reads a float
+        new = f'  {key}: {{value: {num}, unit: "{unit}", source: "calibrated: {note}"}}'
         text = text[: line.start()] + new + text[line.end() :]
     path.write_text(text)
 

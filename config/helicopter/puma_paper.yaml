@@ -23,7 +23,7 @@ parameters:
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
   lag_spring: {value: 368519, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.45"}
   lag_damper: {value: 3300.0, unit: N m s/rad, source: "unpublished; initial guess ~20% critical"}
-  bend_spring_1: {value: 2e+06, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.45"}
+  bend_spring_1: {value: 2000000.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.45"}
   bend_spring_2: {value: 51872.1, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.45"}
   bend_damper_1: {value: 1000.0, unit: N m s/rad, source: "unpublished; initial guess"}
   bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}

@@ -50,9 +50,14 @@ mpc:
   slack_linear: 1.0e+4
   slack_quadratic: 1.0e+2
   backend: daqp
+# Kalman filter design. Its process noise is 100x the simulated one on purpose: it covers model
+# error (the plant change of examples 3 and 5, the nonlinear plant), so the filter follows the
+# measured angles; with the simulated intensities the estimated heading lagged the measured one by
+# up to 0.01 rad in example 3. Output-disturbance integrators ("auto": every measured output that
+# keeps the model detectable, all but psi) give offset-free tracking where a steady state exists.
 estimator:
   kind: steady
   disturbance: auto
-  process_std: {velocity: 2.0e-3, rate: 2.0e-5, angle: 2.0e-6, rotor: 1.0e-5}
+  process_std: {velocity: 2.0e-1, rate: 2.0e-3, angle: 2.0e-4, rotor: 1.0e-3}
   measurement_std: {velocity: 2.0e-2, rate: 5.0e-4, angle: 2.0e-4}
-  disturbance_std: 1.0e-4
+  disturbance_std: 1.0e-3

@@ -1,12 +1,14 @@
 # Paper example 2: hover, pitch-angle steps, nominal plant.
-# Source: "Constrained Predictive Control of Helicopters", eqs. 30-31; Figure 9. 7.4 s (200 ticks) is our choice.
+# Source: "Constrained Predictive Control of Helicopters", eqs. 30-31; Figure 9. 9.25 s (250 ticks) is
+# our choice: the pitch response of our model settles in about 1.5 s, so
+# the steps are 2.3 s apart.
 name: example2
 description: "Paper example 2: hover, pitch-angle steps, nominal plant."
 source: "paper eqs. 30-31; Figure 9"
 flight:
   condition: "hover"
   helicopter: paper
-duration_s: 7.4
+duration_s: 9.25
 seed: 2
 plant:
   kind: linear        # the paper's setting; `heli study --plant nonlinear` uses the physics model
@@ -26,10 +28,9 @@ reference:
   tracked: theta
   steps:
     - [0.0, [0, -0.1, 0]]
-    - [1.5, [0, -0.3, 0]]
-    - [3.0, [0, -0.05, 0]]
-    - [4.5, [0, -0.2, 0]]
-    - [6.0, [0, -0.02, 0]]
+    - [2.3, [0, -0.3, 0]]
+    - [4.6, [0, -0.05, 0]]
+    - [6.9, [0, -0.2, 0]]
 mpc:
   Hp: 20
   Hu: 2
@@ -50,9 +51,14 @@ mpc:
   slack_linear: 1.0e+4
   slack_quadratic: 1.0e+2
   backend: daqp
+# Kalman filter design. Its process noise is 100x the simulated one on purpose: it covers model
+# error (the plant change of examples 3 and 5, the nonlinear plant), so the filter follows the
+# measured angles; with the simulated intensities the estimated heading lagged the measured one by
+# up to 0.01 rad in example 3. Output-disturbance integrators ("auto": every measured output that
+# keeps the model detectable, all but psi) give offset-free tracking where a steady state exists.
 estimator:
   kind: steady
   disturbance: auto
-  process_std: {velocity: 2.0e-3, rate: 2.0e-5, angle: 2.0e-6, rotor: 1.0e-5}
+  process_std: {velocity: 2.0e-1, rate: 2.0e-3, angle: 2.0e-4, rotor: 1.0e-3}
   measurement_std: {velocity: 2.0e-2, rate: 5.0e-4, angle: 2.0e-4}
-  disturbance_std: 1.0e-4
+  disturbance_std: 1.0e-3

@@ -9,6 +9,7 @@ holds u_{k-1} (clipped to the input limits) and reports ``held=True`` and the so
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -94,6 +95,31 @@ class Controller:
         self._u_max = np.asarray(s.input_max)
         self._du_max = np.asarray(s.increment_max)
         self._y_lo, self._y_hi = self.mpc.output_bounds()
+        self._fuse()
+
+    def _fuse(self) -> None:
+        """With a steady-state filter, fold the measurement update into the MPC's affine map.
+
+        x(k|k) = (I - L C) x(k|k-1) + L dz, and [f; Y_free] = c0 + G [x(k|k); u; r], so
+        [x(k|k); f; Y_free] = c + F [x(k|k-1); dz; u; r]: one product per tick.
+        """
+        est = self.estimator
+        if est.L is None:
+            self._F = None
+            return
+        G, c0, ne = self.mpc.affine_map()
+        K1 = np.eye(ne) - est.L @ est.C
+        K2 = est.L
+        nm = K2.shape[1]
+        F = np.zeros((ne + G.shape[0], ne + nm + G.shape[1] - ne))
+        F[:ne, :ne], F[:ne, ne:ne + nm] = K1, K2
+        F[ne:, :ne] = G[:, :ne] @ K1
+        F[ne:, ne:ne + nm] = G[:, :ne] @ K2
+        F[ne:, ne + nm:] = G[:, ne:]
+        self._F = F
+        self._c = np.concatenate([np.zeros(ne), c0])
+        self._w = np.zeros(F.shape[1])
+        self._ne, self._nm = ne, nm
 
     def reset(self) -> None:
         """Back to the trim: estimate at trim, previous command u_trim, tick 0."""
@@ -166,15 +192,25 @@ class Controller:
                 f"{z.shape} and {r.shape}"
             )
         du_prev = self.u_prev - self.u_trim
-        if not (np.all(np.isfinite(z)) and np.all(np.isfinite(r))):
-            u = np.clip(self.u_prev, self._u_min, self._u_max)
+        if not math.isfinite(float(z.sum() + r.sum())):  # NaN or inf anywhere
+            u = np.minimum(np.maximum(self.u_prev, self._u_min), self._u_max)
             self._finish(u)
             return u.copy(), StepInfo(0.0, 0, "invalid_input", True, 0.0, [],
                                       time.perf_counter() - t0)
         r = np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3])
         z_trim = self._z_trim if self._static_trim else self.trim_measurement(self.tick)
-        xe = self.estimator.correct(z - z_trim)
-        f, lower, upper = self.mpc.vectors(xe, du_prev, r)
+        if self._F is not None:
+            w, ne, nm = self._w, self._ne, self._nm
+            w[:ne] = self.estimator.x
+            w[ne:ne + nm] = z - z_trim
+            w[ne + nm:ne + nm + N_INPUTS] = du_prev
+            w[ne + nm + N_INPUTS:] = r
+            v = self._c + self._F @ w
+            self.estimator.x = v[:ne]
+            f, lower, upper = self.mpc.assemble(v[ne:], du_prev)
+        else:
+            xe = self.estimator.correct(z - z_trim)
+            f, lower, upper = self.mpc.vectors(xe, du_prev, r)
         res = self.backend.solve(f, lower, upper)
         if res.ok:
             dz = res.z

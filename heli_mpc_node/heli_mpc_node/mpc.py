@@ -209,33 +209,24 @@ class CondensedMPC:
         sup = slice(nz + nu, nz + nu + n_up)
         slo = slice(nz + nu + n_up, n_rows)
         # Per-step data as one affine map of w = [xe; u(k-1); r]:
-        #   [f; upper; lower] = c0 + G w   (rows of G are zero where a bound is constant).
+        #   [f; Y_free] = c0 + G w,  then the bounds are constants minus Y_free / u(k-1) tiles.
         ne = Psi.shape[1]
         nw = ne + m + N_TRACKED
-        G = np.zeros((nz + 2 * n_rows, nw))
-        c0 = np.zeros(nz + 2 * n_rows)
+        ny_all = Psi.shape[0]
+        G = np.zeros((nz + ny_all, nw))
+        c0 = np.zeros(nz + ny_all)
         G[:nz, :ne], G[:nz, ne:ne + m], G[:nz, ne + m:] = self.Fx, self.Fu, self.Fr
         c0[:nz] = self.f0
-        up0, lo0 = nz, nz + n_rows  # offsets of upper and lower in the stacked vector
-        c0[up0:up0 + nz], c0[lo0:lo0 + nz] = ub, lb
-        Tu = -np.tile(np.eye(m), (Hu, 1))
-        for off, const in ((up0, self._u_hi), (lo0, self._u_lo)):
-            G[off + su.start:off + su.stop, ne:ne + m] = Tu
-            c0[off + su.start:off + su.stop] = const
-        G[up0 + sup.start:up0 + sup.stop, :ne] = -Psi[self._up_idx]
-        G[up0 + sup.start:up0 + sup.stop, ne:ne + m] = -Gamma[self._up_idx]
-        c0[up0 + sup.start:up0 + sup.stop] = self._ymax
-        c0[up0 + slo.start:up0 + slo.stop] = np.inf
-        G[lo0 + slo.start:lo0 + slo.stop, :ne] = -Psi[self._lo_idx]
-        G[lo0 + slo.start:lo0 + slo.stop, ne:ne + m] = -Gamma[self._lo_idx]
-        c0[lo0 + slo.start:lo0 + slo.stop] = self._ymin
-        c0[lo0 + sup.start:lo0 + sup.stop] = -np.inf
+        G[nz:, :ne], G[nz:, ne:ne + m] = Psi, Gamma
         self._G, self._c0 = G, c0
         self._w = np.zeros(nw)
         self._ne, self._nw = ne, nw
-        self._sf = slice(0, nz)
-        self._su_all = slice(up0, up0 + n_rows)
-        self._sl_all = slice(lo0, lo0 + n_rows)
+        self._su, self._sup, self._slo = su, sup, slo
+        self._tile = np.tile(np.arange(m), Hu)
+        self._all_up = len(self._up_idx) == ny_all
+        self._all_lo = len(self._lo_idx) == ny_all
+        self._lower = np.concatenate([lb, np.full(A.shape[0], -np.inf)])
+        self._upper = np.concatenate([ub, np.full(A.shape[0], np.inf)])
         # names for active-set reporting: bound reached from above (upper) or below (lower)
         hi_names, lo_names = [], []
         for i, nm in enumerate(names):
@@ -262,7 +253,6 @@ class CondensedMPC:
         """(f, lower, upper) for the augmented state estimate, previous input and reference.
 
         All perturbations: xe = [x - x_trim; d], u_prev = u(k-1) - u_trim, r = Euler reference.
-        One matrix-vector product: [f; upper; lower] = c0 + G [xe; u_prev; r].
         """
         w = self._w
         ne = self._ne
@@ -270,7 +260,27 @@ class CondensedMPC:
         w[ne:ne + N_INPUTS] = u_prev
         w[ne + N_INPUTS:] = r
         v = self._c0 + self._G @ w
-        return v[self._sf], v[self._sl_all], v[self._su_all]
+        return self.assemble(v, u_prev)
+
+    def assemble(self, v: np.ndarray, u_prev: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(f, lower, upper) from v = c0 + G w = [f; Y_free] (see :meth:`affine_map`)."""
+        nz = self.nz
+        yfree = v[nz:]
+        lower, upper = self._lower, self._upper
+        ut = u_prev[self._tile]
+        upper[self._su] = self._u_hi - ut
+        lower[self._su] = self._u_lo - ut
+        upper[self._sup] = self._ymax - (yfree if self._all_up else yfree[self._up_idx])
+        lower[self._slo] = self._ymin - (yfree if self._all_lo else yfree[self._lo_idx])
+        return v[:nz], lower, upper
+
+    def affine_map(self) -> tuple[np.ndarray, np.ndarray, int]:
+        """(G, c0, ne): [f; Y_free] = c0 + G [xe (ne); u_prev; r]; bounds via :meth:`assemble`.
+
+        The returned lower/upper of :meth:`assemble` are buffers reused at the next call.
+        """
+        return self._G, self._c0, self._ne
 
     def active_names(self, upper_idx: np.ndarray, lower_idx: np.ndarray,
                      slack: float = 0.0, tol: float = 1e-9) -> list[str]:

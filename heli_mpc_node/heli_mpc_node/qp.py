@@ -18,6 +18,7 @@ failed or infeasible solve comes back as ``QPResult(ok=False, status=...)``.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -79,13 +80,14 @@ class DaqpBackend:
         except Exception as exc:  # never raise in the loop
             return QPResult(None, False, f"error: {exc}", 0, time.perf_counter() - t0)
         dt = time.perf_counter() - t0
-        ok = flag > 0 and bool(np.all(np.isfinite(x)))
+        ok = flag > 0 and math.isfinite(float(x.sum()))
         status = self._STATUS.get(flag, f"flag {flag}")
         if not ok:
             return QPResult(None, False, status, int(info.get("iterations", 0)), dt)
         lam = info["lam"]
-        return QPResult(x, True, status, int(info["iterations"]), dt,
-                        np.flatnonzero(lam > 0), np.flatnonzero(lam < 0))
+        act = lam.nonzero()[0]
+        sign = lam[act] > 0
+        return QPResult(x, True, status, int(info["iterations"]), dt, act[sign], act[~sign])
 
 
 class OsqpBackend:

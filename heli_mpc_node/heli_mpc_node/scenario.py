@@ -89,7 +89,7 @@ class Scenario:
     description: str = ""
     source: str = ""
     notes: tuple[str, ...] = ()
-    omega: float = 27.0
+    omega: float | None = None
 
     def __post_init__(self) -> None:
         o = f"scenario {self.name}"
@@ -116,10 +116,23 @@ class Scenario:
         if not self.reference_steps:
             raise ScenarioError(f"{o}: reference.steps must hold at least one step")
 
+    @cached_property
+    def rotor_speed(self) -> float:
+        """Omega (rad/s): the ``omega`` field, else the helicopter config's rotor speed."""
+        if self.omega is not None:
+            return float(self.omega)
+        from heli_plant_node.params import load_helicopter
+
+        try:
+            return float(load_helicopter(self.helicopter).omega)
+        except Exception as exc:
+            raise ScenarioError(f"scenario {self.name}: flight.helicopter "
+                                f"{self.helicopter!r}: {exc}") from None
+
     @property
     def dt(self) -> float:
         """The tick: 1 rad of rotor azimuth = 1/Omega s."""
-        return 1.0 / self.omega
+        return 1.0 / self.rotor_speed
 
     @property
     def n_ticks(self) -> int:
@@ -249,11 +262,10 @@ def scenario_from_dict(data: Any, origin: str = "scenario") -> Scenario:
                 f"{origin}: reference.steps[{i}] must be [t_s, [phi, theta, psi]], got {st!r}"
             ) from None
     helicopter = str(flight.get("helicopter", "paper"))
-    omega = 27.0
     try:
-        from heli_plant_node.params import load_helicopter
+        from heli_plant_node.params import resolve_config_path
 
-        omega = float(load_helicopter(helicopter).omega)
+        resolve_config_path(helicopter)
     except ImportError:  # pragma: no cover - the model package is part of the install
         pass
     except Exception as exc:
@@ -278,7 +290,6 @@ def scenario_from_dict(data: Any, origin: str = "scenario") -> Scenario:
         description=str(d.get("description", "")),
         source=str(d.get("source", "")),
         notes=notes,
-        omega=omega,
     )
 
 

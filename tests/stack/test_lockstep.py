@@ -1,0 +1,81 @@
+"""A lockstep run of paper example 1 through the ROS 2 stack reproduces the in-process study.
+
+One launch (plant, reference and MPC nodes plus the recorder as separate processes, loopback
+DDS, the fixture's domain id), example 1 shortened to 3 s (81 ticks) for CI, then the recording
+is read with the independent ``rosbags`` reader and compared tick by tick with ``run_study``.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from _stack import diag_values, domain_args, joint_array, launcher_cmd, read_bag
+
+pytest.importorskip("rclpy")
+pytest.importorskip("rosbags")
+
+DURATION = 3.0
+TOPICS = {"/clock", "/heli/state", "/heli/measurement", "/heli/reference", "/heli/command",
+          "/diagnostics"}
+
+
+@pytest.mark.ros
+def test_lockstep_run_reproduces_study_and_recording(tmp_path: Path,
+                                                     ros_env: dict[str, str]) -> None:
+    from heli_mpc_node.scenario import load_scenario
+    from heli_mpc_node.study import run_study
+    from heli_msgs_py.scenario_io import apply_overrides
+
+    out = tmp_path / "run"
+    proc = subprocess.run(
+        launcher_cmd("example1", "--out", str(out), "--lockstep", "--duration", str(DURATION),
+                     "--no-plots", *domain_args(ros_env)),
+        env=ros_env, capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "scenario complete" in proc.stdout
+
+    scenario = apply_overrides(load_scenario("example1"), duration=DURATION)
+    study = run_study(scenario)
+    n = scenario.n_ticks
+    assert n == len(study.t) == 81
+
+    bag = read_bag(out / "bag")
+    assert set(bag) >= TOPICS, f"topics missing: {TOPICS - set(bag)}"
+    expected_ns = np.array([round(k * scenario.dt * 1e9) for k in range(n)], dtype=np.int64)
+
+    arrays = {}
+    for topic, key in (("/heli/state", "state"), ("/heli/measurement", "measurement"),
+                       ("/heli/command", "command"), ("/heli/reference", "reference")):
+        stamps, values = joint_array(bag[topic])
+        assert len(stamps) == n, f"{topic}: {len(stamps)} messages for {n} ticks"
+        assert np.all(np.diff(stamps) > 0), f"{topic}: stamps not strictly increasing"
+        np.testing.assert_array_equal(stamps, expected_ns, err_msg=topic)
+        arrays[key] = values
+    clock = np.array([s for s, _ in bag["/clock"]], dtype=np.int64)
+    np.testing.assert_array_equal(clock, expected_ns)
+
+    # The same seed, the same trajectory: the largest difference within 1e-9.
+    for key in ("state", "measurement", "command", "reference"):
+        diff = float(np.max(np.abs(arrays[key] - getattr(study, key))))
+        assert diff <= 1e-9, f"{key}: ROS run differs from the study by {diff:.3e}"
+    # and not trivially: the run moved away from trim and followed the roll steps
+    assert np.ptp(arrays["state"][:, 6]) > 0.05
+    assert np.ptp(arrays["command"], axis=0).max() > 1e-3
+
+    # per-tick diagnostics of the MPC: one per command, saying what the study's steps said
+    mpc = diag_values(bag["/diagnostics"], "heli_mpc")
+    assert len(mpc) == n
+    assert [d["status"] for d in mpc] == [i.status for i in study.infos]
+    assert [d["held"] == "true" for d in mpc] == [i.held for i in study.infos]
+    assert all(float(d["solve_time_s"]) > 0 for d in mpc)
+
+    stats = json.loads((out / "plant_stats.json").read_text())
+    assert stats["ticks"] == n and stats["finished"] and stats["missed_deadlines"] == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["exit_code"] == 0
+    assert summary["recording"]["topics"]["/heli/state"] == n

@@ -8,6 +8,12 @@ phi_A and beta_s in hover: the printed lateral trim implies a tail-rotor thrust 
 a tenth of what the printed torque balance needs (model_data.md note 6), so no physical parameter
 set reaches both.
 
+Stage 1 (before the trims): the blade segment lengths (segment_fraction_1, _2) are fitted to the
+cyclic columns of the appendix B_p at hover (root flap, lag, segment 2 and 3 rate rows), which
+depend on the blade's mass and aerodynamic distribution only.  The paper's B_p has the same
+collective and cyclic effectiveness (0.39), which only a frozen inflow gives, so this fit uses
+frozen-inflow B (linearize(..., inflow="frozen")).
+
 Usage:  python tools/calibrate_model.py [--config paper] [--write] [--max-nfev N]
 With --write, the fitted values go into config/helicopter/puma_<config>.yaml with the source
 "calibrated: tools/calibrate_model.py (eq. 25 trims), residual ...".
@@ -128,6 +134,42 @@ class Fit:
         return np.array(r)
 
 
+B_ROWS = ((12, 1), (14, 2), (20, 1), (22, 2), (28, 1), (30, 2), (36, 1), (38, 2))
+
+
+def fit_segments(base) -> tuple[dict, np.ndarray]:
+    """Stage 1: segment fractions from the hover appendix B_p (frozen inflow)."""
+    from heli_plant_node.states import nondimensional_scale
+    from heli_plant_node.targets import appendix_b
+
+    from heli_plant_node import model
+
+    trim_mod._CACHE.clear()
+    r = trim_mod.trim(base, "level:1kt")
+    lam = r.inflow["lambda0"]
+    b_paper = appendix_b("hover_1kt")
+
+    def resid(v):
+        p = base.replace(segment_fraction_1=float(v[0]), segment_fraction_2=float(v[1]))
+        s = nondimensional_scale(p.omega, p.radius)
+        out = []
+        for j in (1, 2):
+            up, um = r.u_trim.copy(), r.u_trim.copy()
+            up[j] += 1e-5
+            um[j] -= 1e-5
+            az = model.azimuths(p)
+            d = (
+                model.evaluate(p, r.x_trim, up, az, True, lambda_fixed=lam).xdot
+                - model.evaluate(p, r.x_trim, um, az, True, lambda_fixed=lam).xdot
+            ) / 2e-5
+            out.append(s * d / p.omega)
+        b = np.stack(out, -1)
+        return np.array([b[i, j - 1] / b_paper[i, j] - 1.0 for i, j in B_ROWS])
+
+    sol = least_squares(resid, [0.34, 0.33], bounds=([0.1, 0.1], [0.7, 0.6]))
+    return {"segment_fraction_1": float(sol.x[0]), "segment_fraction_2": float(sol.x[1])}, sol.fun
+
+
 def write_yaml(config: str, values: dict, note: str) -> None:
     path = resolve_config_path(config)
     text = path.read_text()
@@ -146,8 +188,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--max-nfev", type=int, default=60)
     args = ap.parse_args(argv)
-    fit = Fit(args.config)
     t0 = time.perf_counter()
+    seg, seg_res = fit_segments(load_helicopter(args.config))
+    print("stage 1: segment fractions from appendix B_p (hover, frozen inflow):")
+    for k, v in seg.items():
+        print(f"  {k:24s} -> {v:.4f}")
+    print("  relative B errors:", " ".join(f"{r:+.3f}" for r in seg_res))
+    if args.write:
+        rms = float(np.sqrt(np.mean(seg_res**2)))
+        write_yaml(
+            args.config,
+            seg,
+            f"tools/calibrate_model.py, appendix B_p hover, rms rel. error {rms:.3f}",
+        )
+    fit = Fit(args.config)
+    fit.base = fit.base.replace(**seg)
     r0 = fit.residuals(fit.x0())
     sol = least_squares(
         fit.residuals,

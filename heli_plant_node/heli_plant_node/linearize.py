@@ -21,8 +21,15 @@ from .trim import TrimResult, trim
 EPS = 1e-5
 
 
-def _jac(params: HelicopterParams, x0, u0, eps: float) -> tuple[np.ndarray, np.ndarray]:
+def _jac(
+    params: HelicopterParams, x0, u0, eps: float, lam_fixed: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     s = nondimensional_scale(params.omega, params.radius)
+    az = model.azimuths(params)
+
+    def f(x, u):
+        return model.evaluate(params, x, u, az, True, lambda_fixed=lam_fixed).xdot
+
     hx = eps / s
     A = np.empty((N_STATES, N_STATES))
     B = np.empty((N_STATES, N_INPUTS))
@@ -30,16 +37,12 @@ def _jac(params: HelicopterParams, x0, u0, eps: float) -> tuple[np.ndarray, np.n
         xp, xm = x0.copy(), x0.copy()
         xp[j] += hx[j]
         xm[j] -= hx[j]
-        A[:, j] = (
-            model.averaged_derivatives(params, xp, u0) - model.averaged_derivatives(params, xm, u0)
-        ) / (2 * hx[j])
+        A[:, j] = (f(xp, u0) - f(xm, u0)) / (2 * hx[j])
     for j in range(N_INPUTS):
         up, um = u0.copy(), u0.copy()
         up[j] += eps
         um[j] -= eps
-        B[:, j] = (
-            model.averaged_derivatives(params, x0, up) - model.averaged_derivatives(params, x0, um)
-        ) / (2 * eps)
+        B[:, j] = (f(x0, up) - f(x0, um)) / (2 * eps)
     return A, B
 
 
@@ -49,14 +52,24 @@ def linearize(
     eps: float = EPS,
     check: bool = True,
     rtol: float = 1e-4,
+    inflow: str = "eliminated",
 ) -> LinearModel:
-    """A (41x41), B (41x4) in SI about trim_result; raises LinearizationError if inaccurate."""
+    """A (41x41), B (41x4) in SI about trim_result; raises LinearizationError if inaccurate.
+
+    inflow="eliminated" (default): lambda_0 re-solved from eq. 11 in every evaluation (the
+    consistent index-1 elimination).  inflow="frozen": lambda_0 held at its trim value, which is
+    what the paper's appendix B_p corresponds to (identical collective and cyclic root-flap
+    effectiveness, 0.39); offered for that comparison only.
+    """
+    if inflow not in ("eliminated", "frozen"):
+        raise LinearizationError(f"inflow: 'eliminated' or 'frozen', got {inflow!r}")
+    lam = float(trim_result.inflow["lambda0"]) if inflow == "frozen" else None
     x0 = np.asarray(trim_result.x_trim, dtype=float)
     u0 = np.asarray(trim_result.u_trim, dtype=float)
-    A, B = _jac(params, x0, u0, eps)
+    A, B = _jac(params, x0, u0, eps, lam)
     err = float("nan")
     if check:
-        A2, B2 = _jac(params, x0, u0, 0.5 * eps)
+        A2, B2 = _jac(params, x0, u0, 0.5 * eps, lam)
         # Richardson: error of the finer estimate ~ (A - A2) / 3
         M1, M2 = np.hstack([A, B]), np.hstack([A2, B2])
         row = np.maximum(np.abs(M2).max(axis=1, keepdims=True), 1e-12)
@@ -77,17 +90,21 @@ def linearize(
         meta={
             "config": params.name,
             "step_halving_error": err,
+            "inflow": inflow,
             "trim_residual": trim_result.residual,
-            "inflow": dict(trim_result.inflow),
+            "trim_inflow": dict(trim_result.inflow),
         },
     )
 
 
 def linear_model(
-    config: str | HelicopterParams = "paper", condition: str = "hover", mass_scale: float = 1.0
+    config: str | HelicopterParams = "paper",
+    condition: str = "hover",
+    mass_scale: float = 1.0,
+    inflow: str = "eliminated",
 ) -> LinearModel:
     """One call: load the config, scale mass and inertias, trim at condition and linearise."""
     params = config if isinstance(config, HelicopterParams) else load_helicopter(config)
     if mass_scale != 1.0:
         params = params.scaled(mass_scale)
-    return linearize(params, trim(params, condition))
+    return linearize(params, trim(params, condition), inflow=inflow)

@@ -109,8 +109,13 @@ def evaluate(
     psi: np.ndarray,
     average: bool,
     lambda_guess: float | None = None,
+    lambda_fixed: float | None = None,
 ) -> Evaluation:
-    """The model at azimuths psi (K,); average=True gives the constant-coefficient model."""
+    """The model at azimuths psi (K,); average=True gives the constant-coefficient model.
+
+    lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen inflow" study only;
+    lambda_c still follows eq. 10 with the held lambda_0).
+    """
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
@@ -119,7 +124,6 @@ def evaluate(
     mp = mass_properties(params)
     Om = params.omega
     vel, w_b = x[0:3], x[3:6]
-    phi, theta = x[6], x[7]
     q_mb, qd_mb = _unpack_rotor(x)
     T, T1, T2, psi_i = mbc_matrices(psi, geo)
     q, qd = to_blades(q_mb, qd_mb, Om, T, T1)
@@ -145,6 +149,32 @@ def evaluate(
         )
     else:
         lam = np.full(n_lam, float(lambda_guess))
+    if lambda_fixed is not None:
+        lam = np.full(n_lam, float(lambda_fixed))
+        res, (aero, chi, lamc, thrust) = residual(lam)
+        return _assemble(
+            params,
+            geo,
+            mp,
+            x,
+            u,
+            K,
+            q,
+            qd,
+            q_mb,
+            qd_mb,
+            T,
+            T1,
+            T2,
+            kin,
+            aero,
+            lam,
+            lamc,
+            chi,
+            thrust,
+            0,
+            average,
+        )
     # secant iteration (the residual is smooth and nearly quadratic in lambda_0)
     lam_prev = lam * (1.0 + 1e-3) + 1e-3
     res_prev, _ = residual(lam_prev)
@@ -163,6 +193,58 @@ def evaluate(
             f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
         )
     res, (aero, chi, lamc, thrust) = residual(lam)
+    return _assemble(
+        params,
+        geo,
+        mp,
+        x,
+        u,
+        K,
+        q,
+        qd,
+        q_mb,
+        qd_mb,
+        T,
+        T1,
+        T2,
+        kin,
+        aero,
+        lam,
+        lamc,
+        chi,
+        thrust,
+        it,
+        average,
+    )
+
+
+def _assemble(
+    params,
+    geo,
+    mp,
+    x,
+    u,
+    K,
+    q,
+    qd,
+    q_mb,
+    qd_mb,
+    T,
+    T1,
+    T2,
+    kin,
+    aero,
+    lam,
+    lamc,
+    chi,
+    thrust,
+    it,
+    average,
+) -> Evaluation:
+    """Mass matrix, right-hand side and solve (module docstring)."""
+    Om = params.omega
+    vel, w_b = x[0:3], x[3:6]
+    phi, theta = x[6], x[7]
 
     # ---- mass matrix and right-hand side (22 x 22 per azimuth)
     G = np.zeros((K, N_BLADES, 9, 3, N_Z))

@@ -1,0 +1,137 @@
+"""``heli model trim|linearize|validate``: the model's command line (main(argv) -> int).
+
+Errors (bad configuration, untrimmable condition) print one line naming the problem and return 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from .errors import ModelError
+from .linearize import linearize
+from .params import load_helicopter
+from .states import INPUT_NAMES, STATE_NAMES
+from .trim import trim
+
+
+def _params(args):
+    p = load_helicopter(args.config)
+    return p.scaled(args.mass_scale) if args.mass_scale != 1.0 else p
+
+
+def _common(sp: argparse.ArgumentParser, condition: bool = True) -> None:
+    sp.add_argument("--config", default="paper", help="paper | padfield | path to a YAML file")
+    if condition:
+        sp.add_argument(
+            "--condition", default="hover", help="hover | level:80kt | turn:40kt,0.1rad/s,0.1rad"
+        )
+        sp.add_argument("--mass-scale", type=float, default=1.0, help="mass and inertias x this")
+    sp.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _trim_dict(res) -> dict:
+    return {
+        "condition": res.condition.label(),
+        "config": res.config,
+        "residual": res.residual,
+        "iterations": res.iterations,
+        "x_trim": dict(zip(STATE_NAMES, map(float, res.x_trim))),
+        "u_trim": dict(zip(INPUT_NAMES, map(float, res.u_trim))),
+        "inflow": res.inflow,
+    }
+
+
+def cmd_trim(args) -> int:
+    res = trim(_params(args), args.condition)
+    if args.json:
+        print(json.dumps(_trim_dict(res), indent=1))
+        return 0
+    print(f"trim {res.condition.label()} ({res.config}): scaled residual {res.residual:.2e}")
+    for n, v in zip(INPUT_NAMES, res.u_trim):
+        print(f"  {n:10s} {v:+.5f} rad")
+    for n in ("u", "v", "w", "phi", "theta", "beta_0", "beta_c", "beta_s", "zeta_0"):
+        print(f"  {n:10s} {res.x_trim[STATE_NAMES.index(n)]:+.5f}")
+    for k, v in res.inflow.items():
+        print(f"  {k:10s} {v:.5g}")
+    return 0
+
+
+def cmd_linearize(args) -> int:
+    params = _params(args)
+    res = trim(params, args.condition)
+    lm = linearize(params, res, inflow=args.inflow)
+    lm.save(args.out)
+    eig = np.linalg.eigvals(lm.A)
+    info = {
+        "out": args.out,
+        "condition": lm.condition,
+        "config": params.name,
+        "inflow": args.inflow,
+        "step_halving_error": lm.meta["step_halving_error"],
+        "max_real_eigenvalue": float(eig.real.max()),
+    }
+    if args.json:
+        print(json.dumps(info, indent=1))
+    else:
+        print(f"wrote {args.out}: A {lm.A.shape}, B {lm.B.shape} (SI and nondimensional)")
+        print(f"  step-halving agreement {info['step_halving_error']:.1e}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from .validation import validate
+
+    res = validate(args.config, args.out)
+    summary = {
+        "config": res["config"],
+        "out": args.out,
+        "trims_ok": {
+            k: sum(bool(r["ok"]) for r in d["rows"] if r["ok"] is not None)
+            for k, d in res["trims"].items()
+        },
+        "modes_ok": {
+            k: {c: sum(m["ok"] for m in d[c]) for c in ("vs_ours", "vs_padfield")}
+            for k, d in res["modes"].items()
+        },
+    }
+    if args.json:
+        print(json.dumps(summary, indent=1))
+    else:
+        print(f"validation of {res['config']} written to {args.out} (validation.json, report.md)")
+        print(json.dumps(summary, indent=1))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="heli model", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sp = sub.add_parser("trim", help="trim the averaged model at a flight condition")
+    _common(sp)
+    sp.set_defaults(func=cmd_trim)
+    sp = sub.add_parser("linearize", help="trim and linearise; write A, B to an .npz")
+    _common(sp)
+    sp.add_argument("--out", required=True, help="output .npz")
+    sp.add_argument("--inflow", default="eliminated", choices=("eliminated", "frozen"))
+    sp.set_defaults(func=cmd_linearize)
+    sp = sub.add_parser("validate", help="compare with eq. 25, Table 1 and appendix B_p")
+    _common(sp, condition=False)
+    sp.add_argument("--out", required=True, help="output directory")
+    sp.set_defaults(func=cmd_validate)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (ModelError, OSError) as exc:
+        print(f"heli model {args.cmd}: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""Markdown report and PNG figures of a validation run (matplotlib, Agg back-end)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def write_plots(result: dict, out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    # trims beside eq. 25
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+    for ax, (key, data) in zip(axes, result["trims"].items()):
+        rows = [r for r in data["rows"] if r["name"] not in ("chi", "lambda_0", "lambda_c")]
+        x = np.arange(len(rows))
+        ax.bar(x - 0.2, [r["paper"] for r in rows], 0.4, label="paper eq. 25")
+        ax.bar(x + 0.2, [r["ours"] for r in rows], 0.4, label="ours")
+        ax.set_xticks(x, [r["name"] for r in rows], rotation=90, fontsize=7)
+        ax.set_title(f"trim {key} (rad)")
+        ax.legend()
+    fig.tight_layout()
+    paths.append(out / "trims.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    # flight modes
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for ax, (key, data) in zip(axes, result["modes"].items()):
+        ours = np.array(data["flight_modes"])
+        ax.plot(ours[:, 0], ours[:, 1], "ko", label="ours")
+        for col, mk in (("vs_ours", "bs"), ("vs_padfield", "r^")):
+            t = np.array([m["target"] for m in data[col]])
+            ax.plot(t[:, 0], t[:, 1], mk, mfc="none", label=f"Table 1 {col[3:]}")
+        ax.axvline(0, color="0.7")
+        ax.set_xlabel("real (1/s)")
+        ax.set_ylabel("imag (rad/s)")
+        ax.set_title(f"flight modes {key}")
+        ax.legend()
+    fig.tight_layout()
+    paths.append(out / "flight_modes.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    # rotor modes (Figure 6 style)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for ax, (key, data) in zip(axes, result["modes"].items()):
+        for kind, mk in (("flap", "bo"), ("lag", "rs"), ("bending", "g^")):
+            z = np.array([m["eig_nd"] for m in data["rotor_modes"] if m["kind"] == kind])
+            if z.size:
+                ax.plot(z[:, 0], z[:, 1], mk, label=kind)
+        ax.axvline(0, color="0.7")
+        ax.set_xlabel("real (per rev)")
+        ax.set_ylabel("imag (per rev)")
+        ax.set_title(f"rotor modes {key} (nondimensional)")
+        ax.legend()
+    fig.tight_layout()
+    paths.append(out / "rotor_modes.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    # B
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+    for ax, (key, entries) in zip(axes, result["B"].items()):
+        x = np.arange(len(entries))
+        ax.plot(x, [e["paper"] for e in entries], "ks", label="appendix B_p")
+        ax.plot(
+            x, [e["eliminated"] for e in entries], "bo", mfc="none", label="ours, inflow eliminated"
+        )
+        ax.plot(x, [e["frozen"] for e in entries], "r.", label="ours, inflow frozen")
+        ax.set_xticks(x, [f"{e['state']}/{e['input']}" for e in entries], rotation=90, fontsize=7)
+        ax.set_title(f"B (nondimensional) {key}")
+        ax.legend()
+    fig.tight_layout()
+    paths.append(out / "B.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths
+
+
+def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
+    lines = [f"# Model validation: configuration `{result['config']}`", ""]
+    for key, data in result["trims"].items():
+        lines += [
+            f"## Trim {key} (eq. 25), scaled residual {data['residual']:.1e}",
+            "",
+            "| unknown | paper | ours | error | within tolerance |",
+            "|---|---|---|---|---|",
+        ]
+        for r in data["rows"]:
+            ok = "" if r["ok"] is None else ("yes" if r["ok"] else "**no**")
+            lines.append(
+                f"| {r['name']} | {r['paper']:.4f} | {r['ours']:.4f} | {r['error']:+.4f} | {ok} |"
+            )
+        lines.append("")
+    for key, data in result["modes"].items():
+        for col in ("vs_ours", "vs_padfield"):
+            lines += [
+                f"## Flight modes {key} against Table 1 ({col[3:]})",
+                "",
+                "| Table 1 | ours | freq/real error | damping ratio error | ok |",
+                "|---|---|---|---|---|",
+            ]
+            for m in data[col]:
+                t, o = m["target"], m["ours"]
+                lines.append(
+                    f"| {t[0]:.4f}{t[1]:+.4f}i | {o[0]:.4f}{o[1]:+.4f}i | "
+                    f"{m['freq_error']:+.2f} | {m['damping_error']:+.3f} | "
+                    f"{'yes' if m['ok'] else 'no'} |"
+                )
+            lines.append("")
+    for key, entries in result["B"].items():
+        lines += [
+            f"## B against appendix B_p {key} (|b| > 1e-2)",
+            "",
+            "| state | input | paper | ours (eliminated) | err | ours (frozen) | err |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for e in entries:
+            lines.append(
+                f"| {e['state']} | {e['input']} | {e['paper']:.4g} | {e['eliminated']:.4g} | "
+                f"{e['eliminated_error']:+.2f} | {e['frozen']:.4g} | {e['frozen_error']:+.2f} |"
+            )
+        lines.append("")
+    lines += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in pngs]
+    path = out / "report.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path

@@ -1,0 +1,190 @@
+"""Comparison of the model with the paper's printed numbers (eq. 25, Table 1, appendix B_p).
+
+Flight modes are the eigenvalues of A whose eigenvectors lie mostly in the 9 fuselage states (in
+the paper's nondimensional scaling); each Table 1 entry is matched to one of them by a minimum-cost
+assignment on the distance in the complex plane.  Errors: natural frequency |lambda| (relative) and
+damping ratio zeta = -Re/|lambda| (absolute) for complex modes, relative error for real modes.
+Rotor modes (the rest) are labelled by their dominant blade coordinate (Figure 6 of the paper).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .linear_model import LinearModel
+from .linearize import linearize
+from .params import HelicopterParams, load_helicopter
+from .states import STATE_NAMES, nondimensional_scale
+from .targets import appendix_b, validation_targets
+from .trim import TrimResult, trim
+
+#: the eq. 25 entries checked at 0.01 rad, and those at 5 %
+ANGLE_KEYS = (
+    "theta_0",
+    "theta_c",
+    "theta_s",
+    "theta_T",
+    "phi_A",
+    "theta_A",
+    "beta_0",
+    "beta_c",
+    "beta_s",
+)
+RELATIVE_KEYS = ("chi", "lambda_0", "lambda_c")
+CONDITIONS = {"hover": "hover", "level_80kt": "level:80kt"}
+
+
+def trim_comparison(params: HelicopterParams) -> dict:
+    """eq. 25 against our trims: {condition: [{name, ours, paper, error, ok}]} ."""
+    t = validation_targets()
+    out = {}
+    for key, cond in CONDITIONS.items():
+        res = trim(params, cond)
+        ours = res.eq24_vector()
+        rows = []
+        for i, name in enumerate(t["trim_unknowns"]):
+            paper = float(t["trims"][key][i])
+            row = {"name": name, "ours": float(ours[i]), "paper": paper}
+            if name in RELATIVE_KEYS:
+                row["error"] = float(ours[i] / paper - 1.0)
+                row["ok"] = abs(row["error"]) <= 0.05
+            else:
+                row["error"] = float(ours[i] - paper)
+                row["ok"] = abs(row["error"]) <= 0.01 if name in ANGLE_KEYS else None
+            rows.append(row)
+        out[key] = {"rows": rows, "residual": res.residual}
+    return out
+
+
+def _nd_eig(lm: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    s = nondimensional_scale(lm.omega, lm.radius)
+    lam, vec = np.linalg.eig(lm.A)
+    v = s[:, None] * vec
+    share = np.sum(np.abs(v[:9]) ** 2, axis=0) / np.sum(np.abs(v) ** 2, axis=0)
+    return lam, v, share
+
+
+def flight_modes(lm: LinearModel) -> np.ndarray:
+    """Fuselage-dominated eigenvalues (rad/s), without the heading integrator, imag >= 0."""
+    lam, _, share = _nd_eig(lm)
+    keep = (share > 0.5) & (np.abs(lam) > 1e-6) & (lam.imag >= -1e-12)
+    return lam[keep]
+
+
+def rotor_modes(lm: LinearModel) -> list[dict]:
+    """Rotor eigenvalues (imag >= 0) in nondimensional form with the dominant coordinate."""
+    lam, v, share = _nd_eig(lm)
+    out = []
+    for k in np.where((share <= 0.5) & (lam.imag >= -1e-12))[0]:
+        w = np.abs(v[9::2, k]) ** 2  # rotor positions only
+        name = STATE_NAMES[9 + 2 * int(np.argmax(w))]
+        kind = (
+            "lag"
+            if name.startswith("zeta")
+            else ("flap" if name.startswith("beta_") else "bending")
+        )
+        out.append(
+            {
+                "eig_nd": [float(lam[k].real / lm.omega), float(lam[k].imag / lm.omega)],
+                "dominant": name,
+                "kind": kind,
+            }
+        )
+    return out
+
+
+def _zeta(z: complex) -> float:
+    return float(-z.real / abs(z)) if abs(z) > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class ModeMatch:
+    target: complex
+    ours: complex
+
+    def as_dict(self) -> dict:
+        t, o = self.target, self.ours
+        d = {"target": [t.real, t.imag], "ours": [o.real, o.imag]}
+        if abs(t.imag) > 0:
+            d["freq_error"] = float(abs(o) / abs(t) - 1.0)
+            d["damping_error"] = _zeta(o) - _zeta(t)
+            d["ok"] = bool(abs(d["freq_error"]) <= 0.15 and abs(d["damping_error"]) <= 0.05)
+        else:
+            d["freq_error"] = (
+                float(o.real / t.real - 1.0) if abs(o.imag) < 1e-9 else float(abs(o) / abs(t) - 1.0)
+            )
+            d["damping_error"] = _zeta(o) - _zeta(t)
+            d["ok"] = bool(abs(o.imag) < 1e-9 and abs(d["freq_error"]) <= 0.15)
+        d["distance"] = float(abs(o - t))
+        return d
+
+
+def match_modes(eigs: np.ndarray, targets: list) -> list[ModeMatch]:
+    """Minimum-cost one-to-one assignment of Table 1 entries to our flight eigenvalues."""
+    tgt = np.array([complex(a, b) for a, b in targets])
+    cost = np.abs(tgt[:, None] - eigs[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    return [ModeMatch(tgt[r], eigs[c]) for r, c in zip(rows, cols)]
+
+
+def mode_comparison(params: HelicopterParams) -> dict:
+    t = validation_targets()["table1_modes_rad_s"]
+    out = {}
+    for key, cond in CONDITIONS.items():
+        lm = linearize(params, trim(params, cond))
+        eigs = flight_modes(lm)
+        out[key] = {
+            "flight_modes": [[float(z.real), float(z.imag)] for z in eigs],
+            "rotor_modes": rotor_modes(lm),
+            "vs_ours": [m.as_dict() for m in match_modes(eigs, t[key]["ours"])],
+            "vs_padfield": [m.as_dict() for m in match_modes(eigs, t[key]["padfield"])],
+        }
+    return out
+
+
+def b_comparison(params: HelicopterParams) -> dict:
+    """Our nondimensional B against appendix B_p (|b| > 1e-2), inflow eliminated and frozen."""
+    out = {}
+    for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
+        tr = trim(params, cond)
+        bp = appendix_b(key)
+        entries = []
+        models = {
+            m: linearize(params, tr, inflow=m).nondimensional()[1] for m in ("eliminated", "frozen")
+        }
+        for i, j in zip(*np.where(np.abs(bp) > 1e-2)):
+            e = {"state": STATE_NAMES[i], "input": int(j), "paper": float(bp[i, j])}
+            for m, b in models.items():
+                e[m] = float(b[i, j])
+                e[f"{m}_error"] = float(b[i, j] / bp[i, j] - 1.0)
+            entries.append(e)
+        out[key] = entries
+    return out
+
+
+def validate(config: str | HelicopterParams, out_dir: str | Path) -> dict:
+    """Everything above for one configuration; writes validation.json, report.md and PNGs."""
+    params = config if isinstance(config, HelicopterParams) else load_helicopter(config)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    result = {
+        "config": params.name,
+        "trims": trim_comparison(params),
+        "modes": mode_comparison(params),
+        "B": b_comparison(params),
+    }
+    (out / "validation.json").write_text(json.dumps(result, indent=1))
+    from .report import write_plots, write_report  # matplotlib only when writing
+
+    pngs = write_plots(result, out)
+    write_report(result, out, pngs)
+    return result
+
+
+def trims_at(params: HelicopterParams, speeds_kt) -> list[TrimResult]:
+    return [trim(params, "hover" if v == 0 else f"level:{v}kt") for v in speeds_kt]

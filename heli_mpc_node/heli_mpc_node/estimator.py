@@ -17,7 +17,7 @@ the estimated Euler angles equal the measured ones and the MPC tracks them witho
 Timing: :meth:`correct` with z_k gives x(k|k) (used by the MPC at tick k); :meth:`predict` with
 the applied u_k gives x(k+1|k).  kind="steady": fixed gain L = P C'(C P C' + R)^-1 from the
 discrete algebraic Riccati equation (scipy.linalg.solve_discrete_are); "time_varying": the
-covariance is propagated every tick from P(0|-1) = the same Q.
+covariance is propagated every tick from P(0|-1) = the same Q (Joseph-form update).
 """
 
 from __future__ import annotations
@@ -79,6 +79,7 @@ class KalmanEstimator:
         self.Qn = np.diag(q)
         self.Rn = np.diag(np.square(settings.measurement_std))
         self.n, self.nd = n, nd
+        self._I = np.eye(ne)
         if settings.kind == "steady":
             try:
                 P = sla.solve_discrete_are(self.A.T, self.C.T, self.Qn, self.Rn)
@@ -112,14 +113,16 @@ class KalmanEstimator:
             S = self.C @ PCt + self.Rn
             K = np.linalg.solve(S, PCt.T).T
             self.x = self.x + K @ e
-            self.P = P - K @ PCt.T
+            IKC = self._I - K @ self.C  # Joseph form: stays symmetric positive definite
+            self.P = IKC @ P @ IKC.T + K @ self.Rn @ K.T
         return self.x
 
     def predict(self, du: np.ndarray) -> np.ndarray:
         """Time update with the applied input perturbation du (4,); returns x(k+1|k)."""
         self.x = self.A @ self.x + self.B @ du
         if self.L is None:
-            self.P = self.A @ self.P @ self.A.T + self.Qn
+            P = self.A @ self.P @ self.A.T + self.Qn
+            self.P = 0.5 * (P + P.T)
         return self.x
 
     def output_disturbance_map(self, measured_index: list[int]) -> np.ndarray:

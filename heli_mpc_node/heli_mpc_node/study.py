@@ -145,7 +145,9 @@ def run_study(scenario: Scenario, model: Any = None, plant_model: Any = None,
     """Run the scenario's closed loop for round(duration/dt) ticks and compute its metrics.
 
     model / plant_model: override the controller's model / the linear plant's model (tests).
-    progress: optional callable(k, N) called after each tick.
+    progress: optional callable(k, N) called after each tick.  If the plant raises (a diverged
+    nonlinear simulation), the run stops there: the arrays end at that tick and
+    ``metrics["plant_failure"]`` says when and why (otherwise it is None).
     """
     from .metrics import compute_metrics
 
@@ -164,18 +166,27 @@ def run_study(scenario: Scenario, model: Any = None, plant_model: Any = None,
     Rf = np.zeros((n, 3))
     E = np.zeros((n, 3))
     infos: list[StepInfo] = []
+    failure: dict | None = None
     for k in range(n):
         X[k] = harness.plant.state
         z = harness.measure()
         r = reference.at(t[k])
         u, info = controller.step(z, r)
-        harness.advance(u)
         Z[k], U[k], Rf[k] = z, u, r
         E[k] = controller.trim_measurement(k)[6:9]
         infos.append(info)
+        try:
+            harness.advance(u)
+        except Exception as exc:  # the plant failed (e.g. the nonlinear model diverged)
+            failure = {"tick": k, "t_s": float(t[k]), "error": f"{type(exc).__name__}: {exc}"}
+            break
         if progress is not None:
             progress(k + 1, n)
-    result = StudyResult(scenario, t, X, Z, U, Rf, infos, controller.x_trim.copy(),
-                         controller.u_trim.copy(), E)
+    m = len(infos)
+    result = StudyResult(scenario, t[:m], X[:m], Z[:m], U[:m], Rf[:m], infos,
+                         controller.x_trim.copy(), controller.u_trim.copy(), E[:m])
     result.metrics = compute_metrics(result.data(), scenario, reference.step_times())
+    result.metrics["plant_failure"] = failure
+    if failure is not None and progress is not None:
+        progress(n, n)
     return result

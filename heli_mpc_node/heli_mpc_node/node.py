@@ -100,6 +100,7 @@ class MPCNode(HeliNode):
             raise NodeConfigError(
                 f"cannot build the controller of scenario {p['scenario']!r}: {exc}"
             ) from None
+        self.reconfigurations = 0
         # weights and limits: ROS parameters with the scenario's values as defaults
         settings = self.controller.settings
         initial = {name: _to_param(getattr(settings, name)) for name in TUNABLE}
@@ -132,7 +133,6 @@ class MPCNode(HeliNode):
         self.rejected = 0
         self.last_rejection = ""
         self.stale_references = 0
-        self.reconfigurations = 0
         self.last_info: Any = None
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._process, clock=steady)

@@ -54,4 +54,4 @@ parameters:
   fin_height: {value: 1.0, unit: m, source: "assumed (unused: area 0)"}
   fin_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md (unused: area 0)"}
   n_azimuth: {value: 12, unit: "-", source: "numerics: azimuths in the full-revolution mean (Gaonkar-Peters)"}
-  hover_speed: {value: 0.2572, unit: m/s, source: "model_data.md note 3: hover wake angle 0.0237 implies 0.5 kt"}
+  hover_speed: {value: 0.27449, unit: m/s, source: "calibrated: the eq. 25 hover wake angle chi = 0.0237 with our lambda_0 gives u = tan(chi) (lambda_0 + w) = 0.534 kt (model_data.md note 3)"}

@@ -4,7 +4,8 @@ Flight modes are the eigenvalues of A whose eigenvectors lie mostly in the 9 fus
 the paper's nondimensional scaling); each Table 1 entry is matched to one of them by a minimum-cost
 assignment on the distance in the complex plane.  Errors: natural frequency |lambda| (relative) and
 damping ratio zeta = -Re/|lambda| (absolute) for complex modes, relative error for real modes.
-Rotor modes (the rest) are labelled by their dominant blade coordinate (Figure 6 of the paper).
+Rotor modes (the rest) are labelled lag (lag share of the mode > 1/2), flap (the three segments
+move together) or bending (the tip moves relative to the root), as in Figure 6 of the paper.
 """
 
 from __future__ import annotations
@@ -81,13 +82,14 @@ def rotor_modes(lm: LinearModel) -> list[dict]:
     lam, v, share = _nd_eig(lm)
     out = []
     for k in np.where((share <= 0.5) & (lam.imag >= -1e-12))[0]:
-        w = np.abs(v[9::2, k]) ** 2  # rotor positions only
-        name = STATE_NAMES[9 + 2 * int(np.argmax(w))]
-        kind = (
-            "lag"
-            if name.startswith("zeta")
-            else ("flap" if name.startswith("beta_") else "bending")
-        )
+        pos = v[9::2, k].reshape(4, 4)  # dof (beta, zeta, beta2, beta3) x mbc component
+        w = np.abs(pos) ** 2
+        name = STATE_NAMES[9 + 2 * int(np.argmax(w.ravel()))]
+        lag_share = w[1].sum() / w.sum()
+        # flap-like modes: rigid (segments together) or bending (tip relative to root dominates)
+        elastic = np.sum(np.abs(pos[3] - pos[0]) ** 2)
+        rigid = np.sum(np.abs(pos[0] + pos[2] + pos[3]) ** 2) / 9.0
+        kind = "lag" if lag_share > 0.5 else "bending" if elastic > rigid else "flap"
         out.append(
             {
                 "eig_nd": [float(lam[k].real / lm.omega), float(lam[k].imag / lm.omega)],

@@ -1,0 +1,36 @@
+"""`heli model ...` command line."""
+
+from __future__ import annotations
+
+import json
+
+from heli_plant_node.cli import main
+from heli_plant_node.linear_model import LinearModel
+
+
+def test_trim_json(capsys):
+    assert main(["trim", "--condition", "level:40kt", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["residual"] <= 1e-10 and set(d["u_trim"]) == {
+        "theta_0",
+        "theta_c",
+        "theta_s",
+        "theta_T",
+    }
+
+
+def test_linearize_writes_npz(tmp_path, capsys):
+    out = tmp_path / "hover.npz"
+    assert main(["linearize", "--condition", "hover", "--out", str(out), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["step_halving_error"] < 1e-4
+    lm = LinearModel.load(out)
+    assert lm.A.shape == (41, 41) and lm.B.shape == (41, 4) and lm.omega == 27.0
+
+
+def test_errors_are_one_line(capsys):
+    assert main(["trim", "--condition", "level:250kt"]) == 2
+    err = capsys.readouterr().err
+    assert "250kt" in err and "Traceback" not in err
+    assert main(["trim", "--config", "nope"]) == 2
+    assert "nope" in capsys.readouterr().err

@@ -134,6 +134,7 @@ class MPCNode(HeliNode):
         self.last_rejection = ""
         self.stale_references = 0
         self.last_info: Any = None
+        self.node_time_s = float("nan")
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.01, self._process, clock=steady)
         self.get_logger().info(f"scenario {p['scenario']!r}; controller ready")
@@ -166,7 +167,7 @@ class MPCNode(HeliNode):
             return
         if z.stamp_ns <= self.last_solved or z.stamp_ns in self.measurements:
             return  # stale or repeated
-        self.measurements[z.stamp_ns] = (z.values, time.monotonic())
+        self.measurements[z.stamp_ns] = (z.values, time.perf_counter())
         self._process()
 
     def _reject(self, msg: Any, exc: Exception) -> None:
@@ -188,7 +189,7 @@ class MPCNode(HeliNode):
     def _process(self) -> None:
         if not self.measurements or not self.gate.ready():
             return
-        now = time.monotonic()
+        now = time.perf_counter()
         for ns in sorted(self.measurements):
             z, arrived = self.measurements[ns]
             ref = self.references.get(ns)
@@ -203,13 +204,14 @@ class MPCNode(HeliNode):
                 stale = True
                 self.stale_references += 1
             del self.measurements[ns]
-            self._solve(ns, z, ref, stale)
+            self._solve(ns, z, ref, stale, arrived)
         # keep only the newest reference at or before the last solved stamp (stale fallback)
         old = [s for s in self.references if s < self.last_solved]
         for s in old[:-1] if len(old) > 1 else []:
             del self.references[s]
 
-    def _solve(self, ns: int, z: np.ndarray, ref: np.ndarray, stale: bool) -> None:
+    def _solve(self, ns: int, z: np.ndarray, ref: np.ndarray, stale: bool,
+               arrived: float) -> None:
         stamp = convert.ns_to_stamp(ns)
         command, info = self.controller.step(z, ref)
         self.last_command = np.asarray(command, dtype=float)
@@ -217,6 +219,8 @@ class MPCNode(HeliNode):
         self.last_solved = ns
         self.steps += 1
         self.pub_cmd.publish(convert.command_msg(self.last_command, stamp))
+        # measurement callback to command published, inside this node
+        self.node_time_s = time.perf_counter() - arrived
         every = self.params["diagnostics_every"]
         if every and (self.steps - 1) % every == 0:
             self.pub_diag.publish(convert.diagnostic_array(
@@ -233,6 +237,8 @@ class MPCNode(HeliNode):
         if info is not None:
             values.update({
                 "solve_time_s": float(info.solve_time_s),
+                "step_time_s": float(info.step_time_s),
+                "node_time_s": self.node_time_s,
                 "iterations": int(info.iterations),
                 "status": str(info.status),
                 "slack": float(info.slack),

@@ -34,6 +34,7 @@ import argparse
 import contextlib
 import json
 import math
+import os
 import signal
 import subprocess
 import sys
@@ -71,11 +72,12 @@ class NodeSpec:
     name: str  #: ROS node name, the block name in its parameter file
     module: str  #: python -m MODULE
     config: str  #: file in config/nodes
+    background: bool = False  #: off the tick's critical path: runs at a lower priority
 
 
 STACK: tuple[NodeSpec, ...] = (
     NodeSpec("heli_mpc", "heli_mpc_node.node", "mpc.yaml"),
-    NodeSpec("heli_reference", "heli_reference_node.node", "reference.yaml"),
+    NodeSpec("heli_reference", "heli_reference_node.node", "reference.yaml", background=True),
     NodeSpec("heli_plant", "heli_plant_node.node", "plant.yaml"),
 )
 PLANT = "heli_plant"
@@ -104,6 +106,9 @@ class LaunchOptions:
     startup_timeout_s: float = 60.0
     timeout_s: float = 0.0  #: 0 = derived from the duration
     quiet: bool = False
+    #: niceness added to the recorder and the reference node (one tick ahead, off the critical
+    #: path), so that on a busy machine the plant and the MPC get the CPU first
+    background_nice: int = 5
 
     def __post_init__(self) -> None:
         if self.mode not in ("lockstep", "realtime"):
@@ -249,7 +254,7 @@ class Launch:
 
     # -- processes ---------------------------------------------------------------------------
     def _spawn(self, name: str, argv: list[str], env: dict[str, str],
-               capture_stdout: bool = False) -> Child:
+               capture_stdout: bool = False, nice: int = 0) -> Child:
         log_path = self.opts.out / "logs" / f"{name}.log"
         log = open(log_path, "w", buffering=1)  # noqa: SIM115 - closed in _close_logs
         log.write("$ " + " ".join(argv) + "\n")
@@ -258,6 +263,10 @@ class Launch:
             stdout=subprocess.PIPE if capture_stdout else log, stderr=log,
             text=True, start_new_session=True,
         )
+        if nice:  # lowering a child's priority needs no privileges
+            with contextlib.suppress(OSError):
+                os.setpriority(os.PRIO_PROCESS, proc.pid, os.getpriority(
+                    os.PRIO_PROCESS, proc.pid) + nice)
         child = Child(name, argv, log_path, proc, log)
         if capture_stdout:
             def pump() -> None:
@@ -274,7 +283,7 @@ class Launch:
         from heli_msgs_py.recorder import recorder_command
 
         child = self._spawn(RECORDER, recorder_command(self.opts.out / "bag"), env,
-                            capture_stdout=True)
+                            capture_stdout=True, nice=self.opts.background_nice)
         deadline = time.monotonic() + self.opts.startup_timeout_s
         while time.monotonic() < deadline:
             if any(line.startswith("READY") for line in child.lines):
@@ -348,7 +357,8 @@ class Launch:
                         "--params-file", str(files[spec.name].resolve())]
                 for extra in opts.params_files:
                     argv += ["--params-file", str(Path(extra).resolve())]
-                self._spawn(spec.name, argv, env)
+                self._spawn(spec.name, argv, env,
+                            nice=self.opts.background_nice if spec.background else 0)
             _log(opts, "started " + ", ".join(
                 f"{n} (pid {c.proc.pid})" for n, c in self.children.items()))
             result.exit_code, result.reason, result.dead_node = self._supervise(timeout)
@@ -453,7 +463,9 @@ def format_summary(result: LaunchResult) -> str:
     """The human-readable end-of-run report."""
     lines = [f"result: {'OK' if result.exit_code == 0 else 'FAILED'} -- {result.reason}"]
     s = result.plant_stats
-    if s:
+    if s and not s.get("ticks"):
+        lines.append("plant: did not tick")
+    elif s:
         lines.append(
             f"plant: {s['ticks']}/{s['ticks_planned']} ticks, {s['sim_time_s']:.3f} s simulated "
             f"in {s['wall_time_s']:.3f} s wall ({s['speed_x_realtime']:.1f}x real time), "

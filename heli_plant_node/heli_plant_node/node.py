@@ -124,6 +124,7 @@ class PlantNode(HeliNode):
         self.k = 0
         self.t_ns = 0  # stamp of the current tick
         self.awaiting = False  # measurement k published, command k not yet applied
+        self._rest: tuple[Any, np.ndarray, int] | None = None
         self.sent_wall = 0.0
         self.command: np.ndarray | None = None  # command stamped t_k, once received
         self.held = _initial_command(self.harness)  # what a missed deadline keeps applying
@@ -160,22 +161,38 @@ class PlantNode(HeliNode):
             return  # late (real time: already counted as missed) or stray
         self.latencies_s.append(time.monotonic() - self.sent_wall)
         self.command = cmd.values
+        if not self.lockstep:
+            self._publish_rest()
 
     def _publish_tick(self) -> None:
-        """Step 1 of the tick: measure and publish everything stamped t_k."""
+        """Step 1 of the tick: measure and publish everything stamped t_k.
+
+        The measurement goes first. In lockstep the rest (clock, state, diagnostics) follows at
+        once, while the MPC works; in real time it waits until the command has come (or the
+        deadline passed), so it never competes with the measurement-to-command path.
+        """
         self.t_ns = convert.seconds_to_ns(self.k * self.dt)
         stamp = convert.ns_to_stamp(self.t_ns)
         z = self.harness.measure()
         self.command = None
         self.awaiting = True
-        # the measurement first: the MPC starts while the rest is published
         msg = convert.measurement_msg(z, stamp)
+        self._rest = (stamp, self.harness.plant.state.copy(), self.k)
         self.sent_wall = time.monotonic()
         self.pub_meas.publish(msg)
+        if self.lockstep:
+            self._publish_rest()
+
+    def _publish_rest(self) -> None:
+        """The clock, state and diagnostics of the tick measured last (once)."""
+        if self._rest is None:
+            return
+        stamp, state, k = self._rest
+        self._rest = None
         self.pub_clock.publish(convert.clock_msg(stamp))
-        self.pub_state.publish(convert.state_msg(self.harness.plant.state, stamp))
+        self.pub_state.publish(convert.state_msg(state, stamp))
         every = self.params["diagnostics_every"]
-        if every and self.k % every == 0:
+        if every and k % every == 0:
             self.pub_diag.publish(convert.diagnostic_array(stamp, [self._status()]))
 
     def _advance(self, u: np.ndarray) -> None:
@@ -255,6 +272,7 @@ class PlantNode(HeliNode):
     def _realtime_tick(self) -> None:
         if self.finished:
             return
+        self._publish_rest()  # if the command did not come, the rest is still due
         if self.command is None:
             self.missed += 1
             u = self.held
@@ -311,6 +329,7 @@ class PlantNode(HeliNode):
         )
 
     def on_stop(self) -> None:
+        self._publish_rest()
         if not self.finished:
             self.run_wall_end = time.monotonic()
             self.get_logger().info(f"stopped at tick {self.k}/{self.n_ticks}")

@@ -1,0 +1,91 @@
+"""Benchmark of the ROS 2 node stack (issue 5): real time at rate 1, and lockstep speed.
+
+    .venv/bin/python tools/bench_stack.py [--realtime-s 60] [--lockstep-s 60] [--scenario NAME]
+                                          [--out DIR] [--executor events|single] [--json]
+
+1. Real time: ``heli launch SCENARIO --rate 1 --duration 60`` (27 Hz wall timer, the recorder
+   running): missed deadlines (a command that had not arrived when the next tick fired) and the
+   measurement-to-command latency (wall time from the plant publishing z_k to it receiving the
+   command stamped t_k), median / p99 / max, as the plant node measured them.
+2. Lockstep: ``heli launch SCENARIO --lockstep --duration 60``: simulated seconds per wall second
+   of the ticking (start-up excluded), i.e. the speed as a multiple of real time, and the
+   lockstep round-trip latency.
+
+Goals of the issue: no missed deadline, p99 latency <= 3 ms, lockstep >= 20x real time.
+Figures depend on the machine and its load (2 cores shared here); the script only prints them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from heli_msgs_py.launcher import LaunchOptions, launch
+
+
+def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> dict:
+    """One launch; returns the plant's statistics plus the launch outcome."""
+    params = out.parent / f"{out.name}_executor.yaml"
+    params.write_text(f"/**:\n  ros__parameters:\n    executor: {executor}\n")
+    t0 = time.monotonic()
+    result = launch(LaunchOptions(scenario=scenario, out=out, mode=mode, rate=1.0,
+                                  duration=duration, plots=False, overwrite=True, quiet=True,
+                                  params_files=(params,)))
+    stats = dict(result.plant_stats)
+    stats["exit_code"] = result.exit_code
+    stats["reason"] = result.reason
+    stats["launch_wall_s"] = time.monotonic() - t0
+    stats["recorded_messages"] = result.summary.get("messages")
+    return stats
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scenario", default="example1")
+    p.add_argument("--realtime-s", type=float, default=60.0, help="0 skips the real-time run")
+    p.add_argument("--lockstep-s", type=float, default=60.0, help="0 skips the lockstep run")
+    p.add_argument("--executor", choices=("events", "single"), default="events")
+    p.add_argument("--out", type=Path, default=None, help="keep the runs here")
+    p.add_argument("--json", action="store_true")
+    args = p.parse_args(argv)
+    out = args.out or Path(tempfile.mkdtemp(prefix="bench_stack_"))
+    out.mkdir(parents=True, exist_ok=True)
+    figures: dict = {"scenario": args.scenario, "executor": args.executor,
+                     "cpus": os.cpu_count(), "load_avg_1min": os.getloadavg()[0]}
+    if args.realtime_s > 0:
+        figures["realtime"] = run(args.scenario, out / "realtime", "realtime", args.realtime_s,
+                                  args.executor)
+    if args.lockstep_s > 0:
+        figures["lockstep"] = run(args.scenario, out / "lockstep", "lockstep", args.lockstep_s,
+                                  args.executor)
+    if args.json:
+        print(json.dumps(figures, indent=2))
+        return 0
+    print(f"stack benchmark, scenario {args.scenario}, executor {args.executor}, "
+          f"{figures['cpus']} CPUs, load average {figures['load_avg_1min']:.2f} at start")
+    for name, goal in (("realtime", "goal: 0 missed, p99 <= 3 ms"), ("lockstep", "goal >= 20x")):
+        s = figures.get(name)
+        if s is None:
+            continue
+        if s["exit_code"] != 0 or "ticks" not in s:
+            print(f"{name}: FAILED ({s['reason']})")
+            continue
+        print(
+            f"{name:>8}: {s['ticks']} ticks, {s['sim_time_s']:.1f} s simulated in "
+            f"{s['wall_time_s']:.2f} s wall = {s['speed_x_realtime']:.2f}x real time; "
+            f"missed deadlines {s['missed_deadlines']}; measurement-to-command latency median "
+            f"{s['latency_median_s'] * 1e3:.3f} ms, p99 {s['latency_p99_s'] * 1e3:.3f} ms, "
+            f"max {s['latency_max_s'] * 1e3:.3f} ms ({goal}); "
+            f"{s['recorded_messages']} messages recorded"
+        )
+    print(f"runs kept in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

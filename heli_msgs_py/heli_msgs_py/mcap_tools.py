@@ -5,7 +5,7 @@ Command line (``main(argv) -> int``; PATH is a ``.mcap`` file or a rosbag2 direc
     heli mcap inspect PATH [--json]                 topics, types, counts, rates, duration
     heli mcap export  PATH --out DIR [--json]       one CSV per topic, named columns
     heli mcap replay  PATH [--rate R] [--timeline sim|log] [--topics T ...] [--delay S]
-                           [--no-clock] [--ros-args ...]
+                           [--wait-subscribers K] [--no-clock] [--ros-args ...]
                                                     republish the recorded bytes (needs rclpy)
     heli mcap plot    PATH --out DIR [--scenario NAME|YAML]
                                                     the study's figures (heli_mpc_node.plots)
@@ -410,6 +410,7 @@ def replay(
     delay: float = 0.5,
     publish_clock: bool = True,
     ros_args: Sequence[str] = (),
+    wait_subscribers: int = 0,
 ) -> int:
     """Republish a recording's bytes; returns the number of messages published.
 
@@ -418,8 +419,13 @@ def replay(
     order is kept. ``timeline="log"``: due after (log time - first log time) / rate, like
     ``ros2 bag play``. If the recording has no ``/clock`` and ``publish_clock``, /clock is
     published from the simulated time whenever it advances.
+
+    Start: after ``delay`` s, and (if ``wait_subscribers`` > 0) once every publisher has that
+    many subscriptions (at most 15 s, then a warning). End: waits (at most 5 s) until reliable
+    subscribers acknowledged everything.
     """
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.executors import SingleThreadedExecutor
 
     if not rate > 0:
@@ -455,8 +461,17 @@ def replay(
             from heli_msgs_py import qos
 
             clock_pub = node.create_publisher(Clock, tp.CLOCK, qos.CLOCK_QOS.to_rclpy())
+        all_pubs = [*publishers.values(), *([clock_pub] if clock_pub is not None else [])]
         end = time.monotonic() + delay
-        while time.monotonic() < end:
+        give_up = end + 15.0
+        while time.monotonic() < end or (
+            wait_subscribers > 0
+            and any(p.get_subscription_count() < wait_subscribers for p in all_pubs)
+        ):
+            if time.monotonic() > give_up:
+                print(f"heli mcap replay: not every topic has {wait_subscribers} subscribers "
+                      "after 15 s; replaying anyway", file=sys.stderr)
+                break
             executor.spin_once(timeout_sec=0.02)
         start_wall = time.monotonic()
         sim0 = log0 = None
@@ -482,9 +497,9 @@ def replay(
             publishers[channel.id].publish(bytes(message.data))
             sent += 1
         # Let reliable writers deliver the tail before the node goes away.
-        end = time.monotonic() + 0.5
-        while time.monotonic() < end:
-            executor.spin_once(timeout_sec=0.02)
+        end = time.monotonic() + 5.0
+        for p in all_pubs:
+            p.wait_for_all_acked(Duration(seconds=max(0.0, end - time.monotonic())))
     finally:
         executor.shutdown()
         node.destroy_node()
@@ -553,6 +568,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--topics", nargs="+", default=None)
     p.add_argument("--delay", type=float, default=0.5, help="discovery wait before the first")
     p.add_argument("--no-clock", action="store_true", help="never synthesize /clock")
+    p.add_argument("--wait-subscribers", type=int, default=0, metavar="K",
+                   help="start once every topic has K subscribers (at most 15 s)")
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("plot", help="the study's figures from a recording")
     p.add_argument("path")
@@ -584,7 +601,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.action == "replay":
             t0 = time.monotonic()
             n = replay(args.path, rate=args.rate, timeline=args.timeline, topics=args.topics,
-                       delay=args.delay, publish_clock=not args.no_clock, ros_args=ros_args)
+                       delay=args.delay, publish_clock=not args.no_clock, ros_args=ros_args,
+                       wait_subscribers=args.wait_subscribers)
             wall = time.monotonic() - t0
             if args.json:
                 print(json.dumps({"published": n, "wall_s": wall}))

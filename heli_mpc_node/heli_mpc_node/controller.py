@@ -31,7 +31,7 @@ from .settings import (
 _OUT_MEAS = [MEASURED.index(n) for n in OUTPUT_NAMES]
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StepInfo:
     """What one controller step did.
 
@@ -98,33 +98,56 @@ class Controller:
         self._fuse()
 
     def _fuse(self) -> None:
-        """With a steady-state filter, fold the measurement update into the MPC's affine map.
+        """With a steady-state filter, fold both Kalman updates into the MPC's affine map.
 
-        x(k|k) = (I - L C) x(k|k-1) + L dz, and [f; Y_free] = c0 + G [x(k|k); u; r], so
-        [x(k|k); f; Y_free] = c + F [x(k|k-1); dz; u; r]: one product per tick.
+        x(k|k-1) = A x(k-1|k-1) + B du(k-1),  x(k|k) = (I - L C) x(k|k-1) + L dz(k), and the
+        MPC's v = c0 + G [x(k|k); du(k-1); r(k)] (mpc.affine_map), so with
+        w = [x(k-1|k-1); du(k-1); dz(k); r(k)] one product gives [x(k|k); v] = c + F w.
         """
         est = self.estimator
         if est.L is None:
             self._F = None
             return
         G, c0, ne = self.mpc.affine_map()
-        K1 = np.eye(ne) - est.L @ est.C
-        K2 = est.L
-        nm = K2.shape[1]
-        F = np.zeros((ne + G.shape[0], ne + nm + G.shape[1] - ne))
-        F[:ne, :ne], F[:ne, ne:ne + nm] = K1, K2
-        F[ne:, :ne] = G[:, :ne] @ K1
-        F[ne:, ne:ne + nm] = G[:, :ne] @ K2
-        F[ne:, ne + nm:] = G[:, ne:]
+        K = np.eye(ne) - est.L @ est.C  # (I - L C)
+        KA, KB, L = K @ est.A, K @ est.B, est.L
+        nm = L.shape[1]
+        Gx, Gu, Gr = G[:, :ne], G[:, ne:ne + N_INPUTS], G[:, ne + N_INPUTS:]
+        F = np.zeros((ne + G.shape[0], ne + N_INPUTS + nm + 3))
+        cols = (slice(0, ne), slice(ne, ne + N_INPUTS), slice(ne + N_INPUTS, ne + N_INPUTS + nm),
+                slice(ne + N_INPUTS + nm, F.shape[1]))
+        F[:ne, cols[0]], F[:ne, cols[1]], F[:ne, cols[2]] = KA, KB, L
+        F[ne:, cols[0]], F[ne:, cols[1]] = Gx @ KA, Gx @ KB + Gu
+        F[ne:, cols[2]], F[ne:, cols[3]] = Gx @ L, Gr
         self._F = F
         self._c = np.concatenate([np.zeros(ne), c0])
         self._w = np.zeros(F.shape[1])
-        self._ne, self._nm = ne, nm
+        self._ne, self._cols = ne, cols
+        self._Ainv = np.linalg.inv(est.A)  # exp(A Ts) and the identity: always invertible
+
+    def _set_prior(self, prior: np.ndarray) -> None:
+        """Make x(k|k-1) = prior for the next step (both code paths)."""
+        self.estimator.x = np.array(prior, dtype=float)
+        if self._F is not None:  # store x(k-1|k-1) such that A x + B du(k-1) = prior
+            du = self.u_prev - self.u_trim
+            self._x_post = self._Ainv @ (prior - self.estimator.B @ du)
+
+    def prior_estimate(self) -> np.ndarray:
+        """x(k|k-1) for the coming step: [x - x_trim (41); output disturbances]."""
+        if self._F is None:
+            return self.estimator.x.copy()
+        return self.estimator.A @ self._x_post + self.estimator.B @ (self.u_prev - self.u_trim)
+
+    @property
+    def state_estimate(self) -> np.ndarray:
+        """x(k|k) of the last step: [x - x_trim (41); output disturbances]."""
+        return self._x_post.copy()
 
     def reset(self) -> None:
         """Back to the trim: estimate at trim, previous command u_trim, tick 0."""
         self.estimator.reset()
         self.u_prev = self.u_trim.copy()
+        self._x_post = np.zeros(self.estimator.n + self.estimator.nd)
         self.tick = 0
 
     @property
@@ -159,18 +182,19 @@ class Controller:
         mpc_ch = {k: v for k, v in self._pending.items() if k in mpc_keys}
         est_ch = {k: v for k, v in self._pending.items() if k not in mpc_keys}
         self._pending = {}
+        prior_old = self.prior_estimate()
+        old = self.estimator
         if est_ch:
-            old = self.estimator
             self._est_settings = updated(self._est_settings, est_ch)
             self.estimator = KalmanEstimator(self.Ad, self.Bd, self._est_settings)
-            xe = np.zeros(self.estimator.n + self.estimator.nd)
-            xe[: old.n] = old.x[: old.n]
-            if old.disturbances == self.estimator.disturbances:
-                xe[old.n:] = old.x[old.n:]
-            self.estimator.reset(xe)
+        prior = np.zeros(self.estimator.n + self.estimator.nd)
+        prior[: old.n] = prior_old[: old.n]
+        if old.disturbances == self.estimator.disturbances:
+            prior[old.n:] = prior_old[old.n:]
         if mpc_ch:
             self._mpc_settings = updated(self._mpc_settings, mpc_ch)
         self._build()
+        self._set_prior(prior)
 
     # -- the loop -----------------------------------------------------------------------
     def trim_measurement(self, tick: int) -> np.ndarray:
@@ -192,42 +216,54 @@ class Controller:
                 f"{z.shape} and {r.shape}"
             )
         du_prev = self.u_prev - self.u_trim
-        if not math.isfinite(float(z.sum() + r.sum())):  # NaN or inf anywhere
+        z_trim = self._z_trim if self._static_trim else self.trim_measurement(self.tick)
+        F = self._F
+        if F is not None:
+            w = self._w
+            c0, c1, c2, c3 = self._cols
+            w[c0] = self._x_post
+            w[c1] = du_prev
+            w[c2] = z - z_trim
+            np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3], out=w[c3])
+            finite = math.isfinite(float(w.sum()))  # NaN or inf in z or r
+        else:
+            finite = math.isfinite(float(z.sum() + r.sum()))
+        if not finite:
             u = np.minimum(np.maximum(self.u_prev, self._u_min), self._u_max)
-            self._finish(u)
+            if F is not None:  # skip the measurement update: x(k|k) = x(k|k-1)
+                self._x_post = self.prior_estimate()
+            else:
+                self.estimator.predict(u - self.u_trim)
+            self.u_prev = u
+            self.tick += 1
             return u.copy(), StepInfo(0.0, 0, "invalid_input", True, 0.0, [],
                                       time.perf_counter() - t0)
-        r = np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3])
-        z_trim = self._z_trim if self._static_trim else self.trim_measurement(self.tick)
-        if self._F is not None:
-            w, ne, nm = self._w, self._ne, self._nm
-            w[:ne] = self.estimator.x
-            w[ne:ne + nm] = z - z_trim
-            w[ne + nm:ne + nm + N_INPUTS] = du_prev
-            w[ne + nm + N_INPUTS:] = r
-            v = self._c + self._F @ w
-            self.estimator.x = v[:ne]
-            f, lower, upper = self.mpc.assemble(v[ne:], du_prev)
+        if F is not None:
+            v = self._c + F @ w
+            ne = self._ne
+            self._x_post = v[:ne]
+            f, lower, upper = self.mpc.assemble(v[ne:])
         else:
+            r = np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3])
             xe = self.estimator.correct(z - z_trim)
+            self._x_post = xe.copy()
             f, lower, upper = self.mpc.vectors(xe, du_prev, r)
         res = self.backend.solve(f, lower, upper)
         if res.ok:
             dz = res.z
             # safety net against solver round-off only: both limits are QP constraints
-            du0 = np.minimum(np.maximum(dz[:N_INPUTS], -self._du_max), self._du_max)
-            u = np.minimum(np.maximum(self.u_prev + du0, self._u_min), self._u_max)
+            lo = np.maximum(self._u_min, self.u_prev - self._du_max)
+            hi = np.minimum(self._u_max, self.u_prev + self._du_max)
+            u = np.minimum(np.maximum(self.u_prev + dz[:N_INPUTS], lo), hi)
             slack = max(float(dz[-1]), 0.0) if self.mpc.soft else 0.0
-            active = self.mpc.active_names(res.upper_active, res.lower_active, slack)
+            active = self.mpc.active_names(res.lam, slack)
             held = False
         else:
             u = np.minimum(np.maximum(self.u_prev, self._u_min), self._u_max)
             slack, active, held = float("nan"), [], True
-        self._finish(u)
-        return u.copy(), StepInfo(res.solve_time_s, res.iterations, res.status, held, slack,
-                                  active, time.perf_counter() - t0)
-
-    def _finish(self, u: np.ndarray) -> None:
-        self.estimator.predict(u - self.u_trim)
+        if F is None:
+            self.estimator.predict(u - self.u_trim)
         self.u_prev = u
         self.tick += 1
+        return u.copy(), StepInfo(res.solve_time_s, res.iterations, res.status, held, slack,
+                                  active, time.perf_counter() - t0)

@@ -26,8 +26,8 @@ so H and the constraint matrix are fixed; only f and the bounds change from step
 
 Constraints (eq. 28), in this row order:
   simple bounds   |du| <= increment_max (hard), 0 <= eps
-  input rows      u_min - u_trim <= u(k-1) + cumsum(dU) <= u_max - u_trim (hard)
   output upper    Theta dU - eps <= y_max - Y_free   (for each finite upper limit, i = 1..Hp)
+  input rows      u_min - u_trim <= u(k-1) + cumsum(dU) <= u_max - u_trim (hard)
   output lower    Theta dU + eps >= y_min - Y_free
 """
 
@@ -172,19 +172,18 @@ class CondensedMPC:
             self.f0[nu] = s.slack_linear
 
         # --- constraints (eq. 28) ---
+        # Row order [simple bounds; output upper; input; output lower] makes the varying part of
+        # the upper bounds (output upper + input rows) and of the lower bounds (input + output
+        # lower rows) contiguous, so each is one vector operation per step.
         names: list[str] = []
         lb = np.concatenate([-np.tile(s.increment_max, Hu), [0.0] if soft else []])
         ub = np.concatenate([np.tile(s.increment_max, Hu), [np.inf] if soft else []])
         names += [f"d{n}" for _ in range(Hu) for n in INPUT_NAMES]
         if soft:
             names.append("slack")
-        self._simple_lb, self._simple_ub = lb, ub
-        rows = []
         L = np.kron(np.tril(np.ones((Hu, Hu))), np.eye(m))
-        rows.append(np.hstack([L, np.zeros((nu, nz - nu))]))
         self._u_lo = np.tile(np.asarray(s.input_min) - self.u_trim, Hu)
         self._u_hi = np.tile(np.asarray(s.input_max) - self.u_trim, Hu)
-        names += [f"{n}" for _ in range(Hu) for n in INPUT_NAMES]
         rate_trim = self.x_trim[[index(n) for n in RATE_NAMES]]
         ymin = np.concatenate([s.euler_min, -np.asarray(s.rate_max) - rate_trim])
         ymax = np.concatenate([s.euler_max, np.asarray(s.rate_max) - rate_trim])
@@ -192,45 +191,58 @@ class CondensedMPC:
         ynames = [OUTPUT_NAMES[j] for _ in range(Hp) for j in range(N_OUTPUTS)]
         self._up_idx = np.flatnonzero(np.isfinite(ymax_all))
         self._lo_idx = np.flatnonzero(np.isfinite(ymin_all))
-        self._ymax = ymax_all[self._up_idx]
-        self._ymin = ymin_all[self._lo_idx]
-        eps_col_up = -np.ones((len(self._up_idx), 1)) if soft else np.zeros((len(self._up_idx), 0))
-        eps_col_lo = np.ones((len(self._lo_idx), 1)) if soft else np.zeros((len(self._lo_idx), 0))
-        rows.append(np.hstack([Theta[self._up_idx], eps_col_up]))
-        rows.append(np.hstack([Theta[self._lo_idx], eps_col_lo]))
+        n_up, n_lo = len(self._up_idx), len(self._lo_idx)
+        eps_up = -np.ones((n_up, 1)) if soft else np.zeros((n_up, 0))
+        eps_lo = np.ones((n_lo, 1)) if soft else np.zeros((n_lo, 0))
+        A = np.vstack([
+            np.hstack([Theta[self._up_idx], eps_up]),
+            np.hstack([L, np.zeros((nu, nz - nu))]),
+            np.hstack([Theta[self._lo_idx], eps_lo]),
+        ])
         names += [f"{ynames[i]}_max" for i in self._up_idx]
+        self._n_input_row0 = len(names)
+        names += [f"{n}" for _ in range(Hu) for n in INPUT_NAMES]
         names += [f"{ynames[i]}_min" for i in self._lo_idx]
-        A = np.vstack(rows)
         self.qp = QPData(H=H, A=A, n_simple=nz, row_names=tuple(names))
         n_rows = nz + A.shape[0]
         self.n_rows = n_rows
-        n_up = len(self._up_idx)
-        su = slice(nz, nz + nu)
-        sup = slice(nz + nu, nz + nu + n_up)
-        slo = slice(nz + nu + n_up, n_rows)
+        # varying bounds: upper[nz : nz+n_up+nu] = c_up + v_up,
+        #                 lower[nz+n_up : n_rows] = c_lo + v_lo
+        self._s_up = slice(nz, nz + n_up + nu)
+        self._s_lo = slice(nz + n_up, n_rows)
+        self._c_up = np.concatenate([ymax_all[self._up_idx], self._u_hi])
+        self._c_lo = np.concatenate([self._u_lo, ymin_all[self._lo_idx]])
         # Per-step data as one affine map of w = [xe; u(k-1); r]:
-        #   [f; Y_free] = c0 + G w,  then the bounds are constants minus Y_free / u(k-1) tiles.
+        #   v = c0 + G w = [f (nz); v_up (n_up + nu); v_lo (nu + n_lo)]
+        # with v_up = [-Y_free[up]; -tile(u)], v_lo = [-tile(u); -Y_free[lo]].
         ne = Psi.shape[1]
         nw = ne + m + N_TRACKED
-        ny_all = Psi.shape[0]
-        G = np.zeros((nz + ny_all, nw))
-        c0 = np.zeros(nz + ny_all)
+        Tu = np.tile(np.eye(m), (Hu, 1))
+        G = np.zeros((nz + n_up + 2 * nu + n_lo, nw))
         G[:nz, :ne], G[:nz, ne:ne + m], G[:nz, ne + m:] = self.Fx, self.Fu, self.Fr
+        o = nz
+        G[o:o + n_up, :ne], G[o:o + n_up, ne:ne + m] = -Psi[self._up_idx], -Gamma[self._up_idx]
+        o += n_up
+        G[o:o + nu, ne:ne + m] = -Tu
+        o += nu
+        G[o:o + nu, ne:ne + m] = -Tu
+        o += nu
+        G[o:o + n_lo, :ne], G[o:o + n_lo, ne:ne + m] = -Psi[self._lo_idx], -Gamma[self._lo_idx]
+        c0 = np.zeros(G.shape[0])
         c0[:nz] = self.f0
-        G[nz:, :ne], G[nz:, ne:ne + m] = Psi, Gamma
         self._G, self._c0 = G, c0
+        self._v_f = slice(0, nz)
+        self._v_up = slice(nz, nz + n_up + nu)
+        self._v_lo = slice(nz + n_up + nu, G.shape[0])
         self._w = np.zeros(nw)
         self._ne, self._nw = ne, nw
-        self._su, self._sup, self._slo = su, sup, slo
-        self._tile = np.tile(np.arange(m), Hu)
-        self._all_up = len(self._up_idx) == ny_all
-        self._all_lo = len(self._lo_idx) == ny_all
         self._lower = np.concatenate([lb, np.full(A.shape[0], -np.inf)])
         self._upper = np.concatenate([ub, np.full(A.shape[0], np.inf)])
         # names for active-set reporting: bound reached from above (upper) or below (lower)
         hi_names, lo_names = [], []
+        inputs = set(range(self._n_input_row0, self._n_input_row0 + nu))
         for i, nm in enumerate(names):
-            if i < nz + nu:
+            if i < nz or i in inputs:
                 hi_names.append(nm + "_max")
                 lo_names.append(nm + "_min")
             else:
@@ -238,8 +250,7 @@ class CondensedMPC:
                 lo_names.append(nm)
         if soft:
             hi_names[nz - 1] = lo_names[nz - 1] = "slack_bound"
-        self._hi_names = np.array(hi_names, dtype=object)
-        self._lo_names = np.array(lo_names, dtype=object)
+        self._hi_names, self._lo_names = hi_names, lo_names
         self.u_lo_dev = np.asarray(s.input_min) - self.u_trim
         self.u_hi_dev = np.asarray(s.input_max) - self.u_trim
         self.y_lo_dev, self.y_hi_dev = ymin, ymax
@@ -260,33 +271,36 @@ class CondensedMPC:
         w[ne:ne + N_INPUTS] = u_prev
         w[ne + N_INPUTS:] = r
         v = self._c0 + self._G @ w
-        return self.assemble(v, u_prev)
+        f, lower, upper = self.assemble(v)
+        return f, lower.copy(), upper.copy()
 
-    def assemble(self, v: np.ndarray, u_prev: np.ndarray
+    def assemble(self, v: np.ndarray, u_prev: np.ndarray | None = None
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(f, lower, upper) from v = c0 + G w = [f; Y_free] (see :meth:`affine_map`)."""
-        nz = self.nz
-        yfree = v[nz:]
+        """(f, lower, upper) from v = c0 + G w (see :meth:`affine_map`); two vector additions.
+
+        The returned lower/upper are buffers that the next call overwrites.
+        """
         lower, upper = self._lower, self._upper
-        ut = u_prev[self._tile]
-        upper[self._su] = self._u_hi - ut
-        lower[self._su] = self._u_lo - ut
-        upper[self._sup] = self._ymax - (yfree if self._all_up else yfree[self._up_idx])
-        lower[self._slo] = self._ymin - (yfree if self._all_lo else yfree[self._lo_idx])
-        return v[:nz], lower, upper
+        np.add(self._c_up, v[self._v_up], out=upper[self._s_up])
+        np.add(self._c_lo, v[self._v_lo], out=lower[self._s_lo])
+        return v[self._v_f], lower, upper
 
     def affine_map(self) -> tuple[np.ndarray, np.ndarray, int]:
-        """(G, c0, ne): [f; Y_free] = c0 + G [xe (ne); u_prev; r]; bounds via :meth:`assemble`.
-
-        The returned lower/upper of :meth:`assemble` are buffers reused at the next call.
-        """
+        """(G, c0, ne): v = c0 + G [xe (ne); u_prev; r], turned into (f, lower, upper) by
+        :meth:`assemble`."""
         return self._G, self._c0, self._ne
 
-    def active_names(self, upper_idx: np.ndarray, lower_idx: np.ndarray,
-                     slack: float = 0.0, tol: float = 1e-9) -> list[str]:
-        """Names of the constraints at their upper / lower bound (row indices), deduplicated."""
-        names = list(self._hi_names[upper_idx]) + list(self._lo_names[lower_idx])
-        out = [n for n in dict.fromkeys(names) if n != "slack_bound"]
+    def active_names(self, lam: np.ndarray | None, slack: float = 0.0,
+                     tol: float = 1e-9) -> list[str]:
+        """Names of the constraints with a nonzero multiplier (lam > 0: at the upper bound,
+        < 0: at the lower bound), deduplicated over the horizon, plus "slack" if eps > 0."""
+        out: list[str] = []
+        if lam is not None:
+            hi, lo = self._hi_names, self._lo_names
+            for i in lam.nonzero()[0].tolist():
+                nm = hi[i] if lam[i] > 0 else lo[i]
+                if nm not in out and nm != "slack_bound":
+                    out.append(nm)
         if self.soft and slack > tol:
             out.append("slack")
         return out
@@ -296,9 +310,10 @@ class CondensedMPC:
         """Names of the constraints active (within tol) at z, from the primal values."""
         az = np.concatenate([z, self.qp.A @ z])
         scale = tol * (1.0 + np.abs(az))
-        hi = np.flatnonzero(np.isfinite(upper) & (az >= upper - scale))
-        lo = np.flatnonzero(np.isfinite(lower) & (az <= lower + scale))
-        return self.active_names(hi, lo, float(z[-1]) if self.soft else 0.0)
+        lam = np.zeros(len(az))
+        lam[np.isfinite(upper) & (az >= upper - scale)] = 1.0
+        lam[np.isfinite(lower) & (az <= lower + scale)] = -1.0
+        return self.active_names(lam, float(z[-1]) if self.soft else 0.0)
 
     def output_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(y_min, y_max) perturbation bounds on [phi, theta, psi, p, q, r]."""

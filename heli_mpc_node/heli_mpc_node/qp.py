@@ -20,30 +20,26 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
 from .mpc import QPData
 
-_EMPTY = np.zeros(0, dtype=int)
 
-
-
-
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class QPResult:
     """One solve: z (or None), ok, status text, iterations, wall time of update + solve, and the
-    rows whose multiplier is nonzero at the upper / at the lower bound (active set)."""
+    constraint multipliers ``lam`` (one per row, > 0 at an upper bound, < 0 at a lower bound;
+    None when the solve failed)."""
 
     z: np.ndarray | None
     ok: bool
     status: str
     iterations: int
     solve_time_s: float
-    upper_active: np.ndarray = field(default_factory=lambda: _EMPTY)
-    lower_active: np.ndarray = field(default_factory=lambda: _EMPTY)
+    lam: np.ndarray | None = None
 
 
 class DaqpBackend:
@@ -84,10 +80,7 @@ class DaqpBackend:
         status = self._STATUS.get(flag, f"flag {flag}")
         if not ok:
             return QPResult(None, False, status, int(info.get("iterations", 0)), dt)
-        lam = info["lam"]
-        act = lam.nonzero()[0]
-        sign = lam[act] > 0
-        return QPResult(x, True, status, int(info["iterations"]), dt, act[sign], act[~sign])
+        return QPResult(x, True, status, info["iterations"], dt, info["lam"])
 
 
 class OsqpBackend:
@@ -124,10 +117,9 @@ class OsqpBackend:
             np.all(np.isfinite(res.x)))
         if not ok:
             return QPResult(None, False, status, int(res.info.iter), dt)
-        y = res.y
-        tol = 1e-9 * max(1.0, float(np.abs(y).max(initial=0.0)))
-        return QPResult(np.array(res.x), True, status, int(res.info.iter), dt,
-                        np.flatnonzero(y > tol), np.flatnonzero(y < -tol))
+        y = np.array(res.y)
+        y[np.abs(y) <= 1e-9 * max(1.0, float(np.abs(y).max(initial=0.0)))] = 0.0
+        return QPResult(np.array(res.x), True, status, int(res.info.iter), dt, y)
 
 
 def make_backend(name: str, qp: QPData, max_iter: int = 2000) -> DaqpBackend | OsqpBackend:

@@ -90,7 +90,7 @@ def test_backends_agree_with_clarabel_on_first_move(standin, soft: bool) -> None
             assert res.ok, (name, res.status)
             np.testing.assert_allclose(res.z[:4], ref[:4], atol=1e-6, err_msg=name)
         if ref is not None:
-            names = mpc.active_names(res.upper_active, res.lower_active)
+            names = mpc.active_names(res.lam)
             active_seen += bool([n for n in names if n != "slack"])
     assert active_seen >= 3  # the comparison covers active constraints
 

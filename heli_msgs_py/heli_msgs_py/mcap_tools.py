@@ -524,7 +524,8 @@ def plot(path: str | Path, out_dir: str | Path, scenario: str | None = None) -> 
     """Read the run and call ``heli_mpc_node.plots.plot_run(data, scenario, out_dir)``.
 
     ``scenario``: a name or YAML path for ``heli_mpc_node.scenario.load_scenario``; default the
-    recording's ``custom_data`` key ``scenario`` (the launcher records it), else None.
+    recording's ``custom_data`` key ``scenario`` (recorder ``--custom scenario=...``); an error
+    naming the fix when neither is there.
     """
     try:
         from heli_mpc_node.plots import plot_run
@@ -537,11 +538,17 @@ def plot(path: str | Path, out_dir: str | Path, scenario: str | None = None) -> 
     if data["t"].size == 0:
         raise McapToolError(f"{path}: no state, measurement, reference or command messages")
     name = scenario or _custom_data(path).get("scenario")
-    scen = None
-    if name:
-        from heli_mpc_node.scenario import load_scenario
+    if not name:
+        raise McapToolError(
+            f"{path}: which scenario? give --scenario NAME|YAML (the recording's metadata.yaml "
+            "has no custom_data 'scenario')"
+        )
+    from heli_mpc_node.scenario import ScenarioError, load_scenario
 
+    try:
         scen = load_scenario(name)
+    except (ScenarioError, OSError) as err:
+        raise McapToolError(f"--scenario {name}: {err}") from None
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     return [Path(p) for p in plot_run(data, scen, Path(out_dir))]
 

@@ -92,13 +92,20 @@ def test_export_csv(all_topics_bag: Path, tmp_path: Path, capsys) -> None:
 
 
 def test_plot_uses_plot_run_or_says_why(all_topics_bag: Path, tmp_path: Path, capsys) -> None:
+    out = tmp_path / "plots"
     try:
         import heli_mpc_node.plots  # noqa: F401
     except ImportError:
-        assert mcap_tools.main(["plot", str(all_topics_bag), "--out", str(tmp_path)]) == 2
+        assert mcap_tools.main(["plot", str(all_topics_bag), "--out", str(out)]) == 2
         assert "heli_mpc_node.plots.plot_run" in capsys.readouterr().err
         return
-    pytest.skip("plot_run exists: covered by the stack's demo test on a real run")
+    # the scenario comes from the recording's custom_data (recorder --custom scenario=example1)
+    assert mcap_tools.main(["plot", str(all_topics_bag), "--out", str(out)]) == 0
+    files = [Path(p) for p in capsys.readouterr().out.split()]
+    assert files and all(f.suffix == ".png" and f.stat().st_size > 1000 for f in files)
+    bare = next(all_topics_bag.glob("*.mcap"))
+    assert mcap_tools.main(["plot", str(bare), "--out", str(out), "--scenario", "nope"]) == 2
+    assert "--scenario nope" in capsys.readouterr().err
 
 
 def test_replay_republishes_the_recording(

@@ -66,7 +66,8 @@ def _fmt(v: Any, scale: float = 1.0, digits: int = 4) -> str:
 def table(rows: list[dict]) -> str:
     """The metrics table printed on screen."""
     head = ("run", "plant", "track RMS", "max settle s", "eul viol", "theta viol", "psi viol",
-            "rate viol", "u viol", "du viol", "sat s", "med us", "p99 us", "max us", "held")
+            "rate viol", "u viol", "du viol", "sat s", "med us", "p99 us", "max us", "held",
+            "plant fail")
     lines = ["  ".join(f"{h:>10}" for h in head)]
     for m in rows:
         steps = m["tracking"]["per_step"]
@@ -81,7 +82,8 @@ def table(rows: list[dict]) -> str:
                 _fmt(m["max_rate_violation"], 1, 3), _fmt(m["max_input_violation"], 1, 3),
                 _fmt(m["max_increment_violation"], 1, 3), _fmt(sat, 1, 3),
                 _fmt(ct["median"], 1e6, 3), _fmt(ct["p99"], 1e6, 3), _fmt(ct["max"], 1e6, 3),
-                str(m.get("held_steps", 0)))
+                str(m.get("held_steps", 0)),
+                "-" if not m.get("plant_failure") else f"t={m['plant_failure']['t_s']:.2f}s")
         lines.append("  ".join(f"{v:>10}" for v in vals))
     return "\n".join(lines)
 
@@ -148,6 +150,11 @@ def main(argv: list[str] | None = None) -> int:
         if rows:
             print(table(rows))
         print(f"metrics: {out / 'metrics.json'}")
+    for m in rows:
+        if m.get("plant_failure"):
+            print(f"{m['scenario']} ({m['plant']}): the plant failed at "
+                  f"t = {m['plant_failure']['t_s']:.3f} s: {m['plant_failure']['error']}; "
+                  "metrics cover the run up to there", file=sys.stderr)
     for f in failures:
         print(f"heli study: {f}", file=sys.stderr)
     return 1 if failures else 0

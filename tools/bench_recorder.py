@@ -1,0 +1,75 @@
+"""Recorder throughput: a peer publishes every run topic as fast as it can; how many arrive?
+
+    .venv/bin/python tools/bench_recorder.py [--ticks 3000] [--period 0]
+
+Prints messages sent and recorded, ticks per second of the peer (a lockstep run at 20x real time
+is 540 ticks/s = 3240 messages/s over the six topics) and the recorder's CPU time. The Python
+peer itself is the limit of the burst rate. Loss means the
+publishers' keep_last 50 history overwrote samples the recorder had not taken yet.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from tempfile import TemporaryDirectory
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from heli_msgs_py.mcap_tools import bag_info  # noqa: E402
+from heli_msgs_py.recorder import recorder_command  # noqa: E402
+from heli_msgs_py.ros_env import loopback_env  # noqa: E402
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--ticks", type=int, default=3000)
+    parser.add_argument("--period", type=float, default=0.0, help="peer sleep per tick, s")
+    args = parser.parse_args()
+    env = loopback_env()
+    with TemporaryDirectory() as tmp:
+        out = Path(tmp) / "bag"
+        rec = subprocess.Popen(recorder_command(out), env=env, stdout=subprocess.PIPE, text=True)
+        assert rec.stdout is not None
+        assert rec.stdout.readline().startswith("READY")
+        peer = [sys.executable, str(ROOT / "tests/msgs/peer_publisher.py"), str(args.ticks),
+                "--all", "--period", str(args.period), "--ack-at", "0"]
+        t0 = time.monotonic()
+        proc = subprocess.Popen(peer, env=env, stdout=subprocess.PIPE, text=True)
+        assert proc.stdout is not None
+        first = proc.stdout.readline()  # "acked 0 ...": discovery done, the burst starts now
+        t1 = time.monotonic()
+        rest = proc.stdout.read()
+        proc.wait()
+        t2 = time.monotonic()
+        fields = Path(f"/proc/{rec.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        rec_cpu = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        rec.send_signal(signal.SIGINT)
+        rec.communicate(timeout=60)
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        info = bag_info(out)
+    sent = 6 * args.ticks
+    ack_wait = float(rest.split("acked after")[1].split()[0]) if "acked after" in rest else 0.0
+    burst = t2 - t1 - ack_wait
+    print(f"peer: {first.strip()} | {rest.strip()} (start-up {t1 - t0:.2f} s)")
+    print(f"sent {sent} messages ({args.ticks} ticks x 6 topics) in {burst:.2f} s: "
+          f"{args.ticks / burst:.0f} ticks/s = {args.ticks / burst / 27:.1f}x real time "
+          f"(27 ticks/s), {sent / burst:.0f} messages/s")
+    print(f"recorded {info['message_count']} ({100 * info['message_count'] / sent:.2f} %), "
+          f"lost {sent - info['message_count']}")
+    print("  " + ", ".join(f"{t['topic']} {t['count']}" for t in info["topics"]))
+    print(f"recorder CPU time {rec_cpu:.2f} s (start-up included) = "
+          f"{1e6 * rec_cpu / sent:.0f} us per message at most; "
+          f"all children {usage.ru_utime + usage.ru_stime:.2f} s")
+    return 0 if info["message_count"] == sent else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -233,6 +233,8 @@ class MPCNode(HeliNode):
             "rejected_measurements": self.rejected,
             "stale_references": self.stale_references,
             "reconfigurations": self.reconfigurations,
+            # the node's clock (use_sim_time: the plant's /clock), for inspection only
+            "clock_s": self.get_clock().now().nanoseconds * 1e-9,
         }
         if info is not None:
             values.update({

@@ -106,8 +106,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return result.exit_code or 1
     from heli_msgs_py.scenario_io import apply_overrides, load_checked
 
-    scenario = apply_overrides(load_checked(args.scenario), duration=args.duration)
-    diffs, study, data = compare_with_study(result.bag, scenario)
+    try:
+        scenario = apply_overrides(load_checked(args.scenario), duration=args.duration)
+        diffs, study, data = compare_with_study(result.bag, scenario)
+    except Exception as exc:  # report, do not hide: the comparison is part of the demo
+        print(f"heli demo: FAILED: cannot compare the recording with the in-process study: "
+              f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
     worst = max(diffs[k] for k in KEYS)
     print("ROS lockstep run vs in-process study (same seed), largest |difference|: "
           + ", ".join(f"{k} {diffs[k]:.2e}" for k in KEYS))

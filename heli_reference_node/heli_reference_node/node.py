@@ -124,7 +124,8 @@ class ReferenceNode(HeliNode):
 
     def _status(self) -> Any:
         values = {"published": self.published, "next_tick": self.next_tick,
-                  "ticks": self.n_ticks, "bad_stamps": self.bad_stamps}
+                  "ticks": self.n_ticks, "bad_stamps": self.bad_stamps,
+                  "clock_s": self.get_clock().now().nanoseconds * 1e-9}
         level = convert.WARN if self.bad_stamps else convert.OK
         message = f"{self.published}/{self.n_ticks} references"
         return convert.diagnostic_status(NODE_NAME, values, level, message, hardware_id="sim")

@@ -73,6 +73,12 @@ def test_lockstep_run_reproduces_study_and_recording(tmp_path: Path,
     assert [d["status"] for d in mpc] == [i.status for i in study.infos]
     assert [d["held"] == "true" for d in mpc] == [i.held for i in study.infos]
     assert all(float(d["solve_time_s"]) > 0 for d in mpc)
+    # use_sim_time: the MPC node's clock follows the plant's /clock (best effort, so it may
+    # lag a tick or two behind the measurement it answers, but never leads it)
+    clock = np.array([float(d["clock_s"]) for d in mpc])
+    t = expected_ns * 1e-9
+    assert np.all(clock <= t + 1e-9)
+    assert clock[-1] >= t[-1] - 3 * scenario.dt, "the MPC's clock must follow /clock"
 
     stats = json.loads((out / "plant_stats.json").read_text())
     assert stats["ticks"] == n and stats["finished"] and stats["missed_deadlines"] == 0

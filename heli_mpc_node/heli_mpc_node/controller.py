@@ -94,7 +94,9 @@ class Controller:
         self._u_min = np.asarray(s.input_min)
         self._u_max = np.asarray(s.input_max)
         self._du_max = np.asarray(s.increment_max)
+        self._du_min = -self._du_max
         self._y_lo, self._y_hi = self.mpc.output_bounds()
+        self._r_lo, self._r_hi = self._y_lo[:3].copy(), self._y_hi[:3].copy()
         self._fuse()
 
     def _fuse(self) -> None:
@@ -120,7 +122,10 @@ class Controller:
         F[ne:, cols[0]], F[ne:, cols[1]] = Gx @ KA, Gx @ KB + Gu
         F[ne:, cols[2]], F[ne:, cols[3]] = Gx @ L, Gr
         self._F = F
-        self._c = np.concatenate([np.zeros(ne), c0])
+        c = np.concatenate([np.zeros(ne), c0])
+        # w carries the absolute u(k-1) and z(k): fold -u_trim (and a constant z_trim) into c
+        self._c = c - F[:, cols[1]] @ self.u_trim
+        self._c_static = self._c - F[:, cols[2]] @ self._z_trim
         self._w = np.zeros(F.shape[1])
         self._ne, self._cols = ne, cols
         self._Ainv = np.linalg.inv(est.A)  # exp(A Ts) and the identity: always invertible
@@ -215,16 +220,19 @@ class Controller:
                 f"Controller.step: measurement must have shape (9,), reference (3,); got "
                 f"{z.shape} and {r.shape}"
             )
-        du_prev = self.u_prev - self.u_trim
-        z_trim = self._z_trim if self._static_trim else self.trim_measurement(self.tick)
         F = self._F
         if F is not None:
             w = self._w
             c0, c1, c2, c3 = self._cols
             w[c0] = self._x_post
-            w[c1] = du_prev
-            w[c2] = z - z_trim
-            np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3], out=w[c3])
+            w[c1] = self.u_prev
+            if self._static_trim:
+                w[c2] = z
+                c = self._c_static
+            else:
+                w[c2] = z - self.trim_measurement(self.tick)
+                c = self._c
+            np.minimum(np.maximum(r, self._r_lo), self._r_hi, out=w[c3])
             finite = math.isfinite(float(w.sum()))  # NaN or inf in z or r
         else:
             finite = math.isfinite(float(z.sum() + r.sum()))
@@ -239,22 +247,21 @@ class Controller:
             return u.copy(), StepInfo(0.0, 0, "invalid_input", True, 0.0, [],
                                       time.perf_counter() - t0)
         if F is not None:
-            v = self._c + F @ w
+            v = c + F @ w
             ne = self._ne
             self._x_post = v[:ne]
             f, lower, upper = self.mpc.assemble(v[ne:])
         else:
-            r = np.minimum(np.maximum(r, self._y_lo[:3]), self._y_hi[:3])
-            xe = self.estimator.correct(z - z_trim)
+            r = np.minimum(np.maximum(r, self._r_lo), self._r_hi)
+            xe = self.estimator.correct(z - self.trim_measurement(self.tick))
             self._x_post = xe.copy()
-            f, lower, upper = self.mpc.vectors(xe, du_prev, r)
+            f, lower, upper = self.mpc.vectors(xe, self.u_prev - self.u_trim, r)
         res = self.backend.solve(f, lower, upper)
         if res.ok:
             dz = res.z
             # safety net against solver round-off only: both limits are QP constraints
-            lo = np.maximum(self._u_min, self.u_prev - self._du_max)
-            hi = np.minimum(self._u_max, self.u_prev + self._du_max)
-            u = np.minimum(np.maximum(self.u_prev + dz[:N_INPUTS], lo), hi)
+            du0 = np.minimum(np.maximum(dz[:N_INPUTS], self._du_min), self._du_max)
+            u = np.minimum(np.maximum(self.u_prev + du0, self._u_min), self._u_max)
             slack = max(float(dz[-1]), 0.0) if self.mpc.soft else 0.0
             active = self.mpc.active_names(res.lam, slack)
             held = False

@@ -45,12 +45,13 @@ def test_zoh_at_one_rad_of_azimuth(standin) -> None:
     np.testing.assert_allclose(Ad, expm(standin.A / 27.0), atol=1e-12)
 
 
-def test_condensed_prediction_matches_simulation(standin) -> None:
+@pytest.mark.parametrize("Hu", [1, 3])
+def test_condensed_prediction_matches_simulation(standin, Hu: int) -> None:
     """Psi x + Gamma u_prev + Theta dU equals stepping the model with the input held after Hu."""
     Ad, Bd, _ = discretize(standin)
     C = np.zeros((6, 41))
     C[np.arange(6), OUTPUT_STATE_INDEX] = 1
-    Hp, Hu = 12, 3
+    Hp = 12
     Psi, Gamma, Theta = condense(Ad, Bd, C, Hp, Hu)
     rng = np.random.default_rng(0)
     x = rng.standard_normal(41) * 0.01

@@ -2,7 +2,8 @@
 
 Fits (least squares, scipy.optimize.least_squares, log-parameters) the values nobody published
 (model_data.md "-" rows) to the paper's eq. 25 trims at hover and 80 kt, each residual divided by
-its tolerance (0.01 rad for controls/attitudes/flap, 0.005 rad for the small blade angles).
+its tolerance (hover controls, attitude and beta_c 0.005 rad, the other angles 0.01 rad, bending
+and lag 0.005 rad): the hover point is weighted up because the MPC examples 1-3 fly there.
 Left out of the fit, with the reason (see tests/model/test_validation.py and the report):
 phi_A and beta_s in hover: the printed lateral trim implies a tail-rotor thrust of about 0.4 kN,
 a tenth of what the printed torque balance needs (model_data.md note 6), so no physical parameter
@@ -13,6 +14,11 @@ cyclic columns of the appendix B_p at hover (root flap, lag, segment 2 and 3 rat
 depend on the blade's mass and aerodynamic distribution only.  The paper's B_p has the same
 collective and cyclic effectiveness (0.39), which only a frozen inflow gives, so this fit uses
 frozen-inflow B (linearize(..., inflow="frozen")).
+
+bend_spring_1 is held, not fitted: the trim fit is flat in it (sum of squared scaled residuals
+41.6 at the 2e6 N m/rad bound, 42.5 at 3e5, 44.4 at 1e5, the others refitted), and the stiff
+optimum puts a bending mode at ~15/rev that forces 8 RK4 substeps per tick; 1e5 gives bending
+modes at 2.5-8.3 /rev (fixed frame) and a stable 4-substep RK4.
 
 Usage:  python tools/calibrate_model.py [--config paper] [--write] [--max-nfev N]
 With --write, the fitted values go into config/helicopter/puma_<config>.yaml with the source
@@ -40,7 +46,6 @@ TARGETS_FILE = paper_file("validation_targets.yaml")
 FIT = {
     "hub_x": (-0.5, 0.5),
     "lag_spring": (1e3, 2e6),
-    "bend_spring_1": (2e4, 2e6),
     "bend_spring_2": (2e4, 2e6),
     "tail_thrust_gain": (5e3, 2e5),
     "fuselage_cd_friction": (1e-3, 0.5),
@@ -49,13 +54,13 @@ LINEAR = {"hub_x"}
 #: eq. 24 names used as targets, with tolerance (rad or m/s)
 TARGETS = {
     "hover": {
-        "theta_0": 0.01,
-        "theta_c": 0.01,
-        "theta_s": 0.01,
-        "theta_T": 0.01,
-        "theta_A": 0.01,
+        "theta_0": 0.005,
+        "theta_c": 0.005,
+        "theta_s": 0.005,
+        "theta_T": 0.005,
+        "theta_A": 0.005,
         "beta_0": 0.01,
-        "beta_c": 0.01,
+        "beta_c": 0.005,
         "beta2_0": 0.005,
         "beta3_0": 0.005,
         "zeta_0": 0.005,

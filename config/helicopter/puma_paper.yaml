@@ -18,19 +18,19 @@ parameters:
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
   hinge_offset: {value: 0.285, unit: m, source: "model_data.md e/R 0.033-0.038, grade D (0.038 R)"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.314885, unit: "-", source: "calibrated: tools/calibrate_model.py, appendix B_p hover, rms rel. error 0.026"}
-  segment_fraction_2: {value: 0.456009, unit: "-", source: "calibrated: tools/calibrate_model.py, appendix B_p hover, rms rel. error 0.026"}
+  segment_fraction_1: {value: 0.314839, unit: "-", source: "calibrated: tools/calibrate_model.py, appendix B_p hover, rms rel. error 0.026"}
+  segment_fraction_2: {value: 0.456425, unit: "-", source: "calibrated: tools/calibrate_model.py, appendix B_p hover, rms rel. error 0.026"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 367776.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
+  lag_spring: {value: 379420.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   lag_damper: {value: 3300.0, unit: N m s/rad, source: "unpublished; initial guess ~20% critical"}
-  bend_spring_1: {value: 2000000.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
-  bend_spring_2: {value: 54517.6, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
+  bend_spring_1: {value: 100000.0, unit: "N m/rad", source: "chosen: trim fit flat in it (tools/calibrate_model.py docstring); bending modes 2.5-8.3/rev"}
+  bend_spring_2: {value: 154898.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   bend_damper_1: {value: 1000.0, unit: N m s/rad, source: "unpublished; initial guess"}
   bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
   drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
-  hub_x: {value: 0.172709, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
+  hub_x: {value: 0.146512, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   shaft_tilt: {value: 0.0, unit: rad, source: "model_data.md note 5: the paper's trims imply none"}
   wake_skew_gain: {value: 2.0488648, unit: "-", source: "paper eq. 10 as printed: 15 pi / 23"}
   wake_skew_w_sign: {value: 1.0, unit: "-", source: "paper eq. 10: chi = atan(u / (w + lambda_0))"}
@@ -38,11 +38,11 @@ parameters:
   fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.0614837, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
+  fuselage_cd_friction: {value: 0.0591951, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
   fuselage_lift_sign: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
-  tail_thrust_gain: {value: 36235.0, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.48"}
+  tail_thrust_gain: {value: 37125.8, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}

@@ -97,6 +97,9 @@ def cmd_validate(args) -> int:
             k: {c: sum(m["ok"] for m in d[c]) for c in ("vs_ours", "vs_padfield")}
             for k, d in res["modes"].items()
         },
+        "modes_closer_to_padfield_than_paper_model": sum(
+            m["closer_than_paper"] for d in res["modes"].values() for m in d["vs_padfield"]
+        ),
     }
     if args.json:
         print(json.dumps(summary, indent=1))

@@ -256,8 +256,10 @@ def _assemble(
     dm = geo.dm[None, None, :, None]
     f_aero = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot)
     f_pt = f_aero - dm * kin.a_rest
-    M = np.einsum("p,kbpil,kbpim->klm", geo.dm, G, G)
-    F = np.einsum("kbpil,kbpi->kl", G, f_pt)
+    Gf = G.reshape(K, -1, N_Z)
+    Gs = Gf * np.repeat(np.tile(np.sqrt(geo.dm), N_BLADES), 3)[None, :, None]
+    M = np.swapaxes(Gs, 1, 2) @ Gs  # sum_P dm G_P^T G_P
+    F = (np.swapaxes(Gf, 1, 2) @ f_pt.reshape(K, -1, 1))[..., 0]
 
     # blade springs and dampers (generalised forces on the individual blade rows)
     k_b, k_z, k1, k2 = (

@@ -105,10 +105,13 @@ def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
             ]
             for m in data[col]:
                 t, o = m["target"], m["ours"]
+                closer = ""
+                if "closer_than_paper" in m:
+                    closer = " (closer than the paper's model)" if m["closer_than_paper"] else ""
                 lines.append(
                     f"| {t[0]:.4f}{t[1]:+.4f}i | {o[0]:.4f}{o[1]:+.4f}i | "
                     f"{m['freq_error']:+.2f} | {m['damping_error']:+.3f} | "
-                    f"{'yes' if m['ok'] else 'no'} |"
+                    f"{'yes' if m['ok'] else 'no'}{closer} |"
                 )
             lines.append("")
     for key, entries in result["B"].items():

@@ -158,56 +158,62 @@ def kinematics(
     """Positions, velocities, rest accelerations and Jacobians of all span points."""
     Om = params.omega
     b = q[..., SEGMENT_DOF]  # (K,4,3)
-    bd = qd[..., SEGMENT_DOF]
+    bd = qd[..., SEGMENT_DOF][..., None]
     z = q[..., 1][..., None]  # (K,4,1)
-    zd = qd[..., 1][..., None]
+    zd = qd[..., 1][..., None, None]
     cb, sb, cz, sz = np.cos(b), np.sin(b), np.cos(z), np.sin(z)
-    zero = np.zeros_like(cb)
-    czb = np.broadcast_to(cz, cb.shape)
-    szb = np.broadcast_to(sz, cb.shape)
-    d = np.stack([cb * cz, -szb, sb * cz], -1)  # (K,4,3m,3)
-    d_b = np.stack([-sb * cz, zero, cb * cz], -1)
-    d_z = np.stack([-cb * sz, -czb, -sb * sz], -1)
-    d_bb = np.stack([-cb * cz, zero, -sb * cz], -1)
-    d_bz = np.stack([sb * sz, zero, -cb * sz], -1)
-    d_zz = np.stack([-cb * cz, szb, -sb * cz], -1)
+    cbcz, sbcz, cbsz, sbsz = cb * cz, sb * cz, cb * sz, sb * sz
+    # direction d(b, zeta) and its partial derivatives: kinds d, d_b, d_z, d_bb, d_bz, d_zz
+    D = np.empty(cb.shape + (6, 3))
+    D[..., 0, 0], D[..., 0, 1], D[..., 0, 2] = cbcz, -sz, sbcz
+    D[..., 1, 0], D[..., 1, 1], D[..., 1, 2] = -sbcz, 0.0, cbcz
+    D[..., 2, 0], D[..., 2, 1], D[..., 2, 2] = -cbsz, -cz, -sbsz
+    D[..., 3, 0], D[..., 3, 1], D[..., 3, 2] = -cbcz, 0.0, -sbcz
+    D[..., 4, 0], D[..., 4, 1], D[..., 4, 2] = sbsz, 0.0, -cbsz
+    D[..., 5, 0], D[..., 5, 1], D[..., 5, 2] = -cbcz, sz, -sbcz
+    # per segment: [d, d', d'' (velocity part), d_z] -> one contraction with the arms
+    C = np.empty(cb.shape + (4, 3))
+    C[..., 0, :] = D[..., 0, :]
+    C[..., 1, :] = D[..., 1, :] * bd + D[..., 2, :] * zd
+    C[..., 2, :] = D[..., 3, :] * bd**2 + 2.0 * D[..., 4, :] * bd * zd + D[..., 5, :] * zd**2
+    C[..., 3, :] = D[..., 2, :]
     arm = geo.arm
-    ell = np.einsum("pm,kbmc->kbpc", arm, d)
-    bd_ = bd[..., None]
-    zd_ = zd[..., None]
-    ell_d = np.einsum("pm,kbmc->kbpc", arm, d_b * bd_ + d_z * zd_)
-    ell_dd = np.einsum("pm,kbmc->kbpc", arm, d_bb * bd_**2 + 2.0 * d_bz * bd_ * zd_ + d_zz * zd_**2)
+    L = np.einsum("pm,kbmnc->kbpnc", arm, C)  # (K,4,9,4,3)
     K = q.shape[0]
     J = np.zeros((K, N_BLADES, 9, 3, N_DOF))
-    J[..., 1] = np.einsum("pm,kbmc->kbpc", arm, d_z)
+    J[..., 1] = L[..., 3, :]
     for m, j in enumerate(SEGMENT_DOF):
-        J[..., j] = arm[None, None, :, m, None] * d_b[:, :, None, m, :]
-    p = ell.copy()
-    p[..., 0] += params.hinge_offset
-    a_, b_ = p[..., 0], p[..., 1]
-    ad, bdd, cd = ell_d[..., 0], ell_d[..., 1], ell_d[..., 2]
-    p_dot = np.stack([ad - Om * b_, bdd + Om * a_, cd], -1)
-    cor = np.stack(
-        [-2.0 * Om * bdd - Om**2 * a_, 2.0 * Om * ad - Om**2 * b_, np.zeros_like(a_)], -1
-    )
+        J[..., j] = arm[None, None, :, m, None] * D[:, :, None, m, 1, :]
+    # rotating-basis coefficients of position, velocity, and the velocity part of acceleration
+    P = np.empty((K, N_BLADES, 9, 3, 3))
+    a_ = L[..., 0, 0] + params.hinge_offset
+    b_ = L[..., 0, 1]
+    ad, bdd = L[..., 1, 0], L[..., 1, 1]
+    P[..., 0, 0], P[..., 0, 1], P[..., 0, 2] = a_, b_, L[..., 0, 2]
+    P[..., 1, 0] = ad - Om * b_
+    P[..., 1, 1] = bdd + Om * a_
+    P[..., 1, 2] = L[..., 1, 2]
+    P[..., 2, 0] = L[..., 2, 0] - 2.0 * Om * bdd - Om**2 * a_
+    P[..., 2, 1] = L[..., 2, 1] + 2.0 * Om * ad - Om**2 * b_
+    P[..., 2, 2] = L[..., 2, 2]
     c, s = np.cos(psi_i), np.sin(psi_i)
-    zero4 = np.zeros_like(c)
-    e_r = np.stack([-c, s, zero4], -1) @ geo.c_bs.T
-    e_t = np.stack([s, c, zero4], -1) @ geo.c_bs.T
-    e_u = np.broadcast_to(geo.c_bs @ np.array([0.0, 0.0, -1.0]), e_r.shape)
-    E = np.stack([e_r, e_t, e_u], -1)  # (K,4,3,3)
-    r = geo.r_hub + np.einsum("kbij,kbpj->kbpi", E, p)
-    r_rel_d = np.einsum("kbij,kbpj->kbpi", E, p_dot)
-    a_rel = np.einsum("kbij,kbpj->kbpi", E, ell_dd + cor)
+    Es = np.zeros(psi_i.shape + (3, 3))  # shaft axes; columns e_r, e_t, e_u
+    Es[..., 0, 0], Es[..., 1, 0] = -c, s
+    Es[..., 0, 1], Es[..., 1, 1] = s, c
+    Es[..., 2, 2] = -1.0
+    E = geo.c_bs @ Es  # (K,4,3,3)
+    R = np.einsum("kbij,kbpnj->kbpni", E, P)
+    r = geo.r_hub + R[..., 0, :]
+    r_rel_d = R[..., 1, :]
     w = omega_b
-    v = vel + cross(w, r) + r_rel_d
-    a_rest = cross(w, vel) + cross(w, cross(w, r)) + 2.0 * cross(w, r_rel_d) + a_rel
-    # section unit vectors of each point's segment (rotating basis)
+    wr = cross(w, r)
+    v = vel + wr + r_rel_d
+    a_rest = cross(w, vel) + cross(w, wr) + 2.0 * cross(w, r_rel_d) + R[..., 2, :]
+    # section unit vectors of each point's segment (rotating basis): t = -d_z, n = d x t
     segs = geo.seg
-    cbp, sbp = cb[:, :, segs], sb[:, :, segs]
-    czp, szp = np.broadcast_to(cz, cbp.shape), np.broadcast_to(sz, cbp.shape)
-    t_hat = np.stack([cbp * szp, czp, sbp * szp], -1)
-    n_hat = cross(d[:, :, segs, :], t_hat)
+    t_hat = -D[:, :, segs, 2, :]
+    n_hat = cross(D[:, :, segs, 0, :], t_hat)
+    p = P[..., 0, :]
     return BladeKinematics(E, r, v, a_rest, J, t_hat, n_hat, psi_i, p[..., 0])
 
 

@@ -3,9 +3,9 @@
 One tick is 1 rad of rotor azimuth (dt = 1/Omega); each tick is split into ``substeps`` classical
 Runge-Kutta steps of the periodic model :func:`model.evaluate` at the current rotor azimuth psi
 (psi advances by Omega h per step).  The input is held over the tick (zero-order hold).  RK4's
-stability bound |lambda h| < ~2.8 on the fastest rotor mode (the calibrated stiff root bending
-joint of the `paper` configuration: about -2.4 +- 15.8i per rev) needs h < 0.18 rad, so the default
-is 8 substeps (h = 0.125 rad); tests/model/test_simulate.py shows the 4th-order convergence.
+stability bound |lambda h| < ~2.8 on the fastest rotor mode (flapwise bending, |lambda| about
+8.7 per rev in the fixed frame for the `paper` configuration) needs h < 0.32 rad, so the default is
+4 substeps (h = 0.25 rad); tests/model/test_simulate.py shows the 4th-order convergence.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ class NonlinearPlant:
     """The nonlinear model as a plant stepped once per tick (see module docstring)."""
 
     def __init__(
-        self, params: HelicopterParams, trim_result: TrimResult, substeps: int = 8
+        self, params: HelicopterParams, trim_result: TrimResult, substeps: int = 4
     ) -> None:
         if int(substeps) < 1:
             raise ModelError(f"substeps: must be >= 1, got {substeps}")

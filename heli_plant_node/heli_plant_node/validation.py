@@ -146,6 +146,12 @@ def mode_comparison(params: HelicopterParams) -> dict:
             "vs_ours": [m.as_dict() for m in match_modes(eigs, t[key]["ours"])],
             "vs_padfield": [m.as_dict() for m in match_modes(eigs, t[key]["padfield"])],
         }
+        # is our eigenvalue closer to Padfield's than the paper's own model is (Table 1 row-wise)?
+        for m in out[key]["vs_padfield"]:
+            i = [list(map(float, e)) for e in t[key]["padfield"]].index(m["target"])
+            paper_model = complex(*t[key]["ours"][i])
+            m["paper_model_distance"] = float(abs(paper_model - complex(*m["target"])))
+            m["closer_than_paper"] = bool(m["distance"] < m["paper_model_distance"])
     return out
 
 

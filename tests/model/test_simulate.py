@@ -29,11 +29,11 @@ def test_rk4_converges_at_fourth_order(setup):
     p, res = setup
     du = np.array([0.02, 0.01, -0.01, 0.02])
     ref = _run(p, res, 128, 1, du)
-    e8, e16, e32 = (np.abs(_run(p, res, n, 1, du) - ref).max() for n in (8, 16, 32))
-    # 4th order once h is in the asymptotic range (16 -> 32 substeps: ratio ~15); at the
-    # default 8 substeps the fastest bending mode (|lambda h| ~ 2) is pre-asymptotic but small
-    assert e32 < e16 / 10
-    assert e8 < 1e-2 * np.abs(ref).max()  # under 1 % of the response after one tick
+    e4, e8, e16 = (np.abs(_run(p, res, n, 1, du) - ref).max() for n in (4, 8, 16))
+    # 4th order once h is in the asymptotic range (ratio ~16 per halving); at the default
+    # 4 substeps the fastest bending mode (|lambda h| ~ 2.2) is pre-asymptotic but small
+    assert e16 < e8 / 10
+    assert e4 < 1e-2 * np.abs(ref).max()  # under 1 % of the response after one tick
 
 
 def test_nonlinear_plant_follows_the_linear_model_for_small_inputs(setup):

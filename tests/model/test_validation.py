@@ -43,12 +43,12 @@ def test_hover_trim_against_eq25(params):
     # balances both, so the bank angle follows from F_tail / W.
     f_tail = params.tail_thrust_gain * ours["theta_T"]
     assert f_tail > 3000.0
-    assert ours["phi_A"] == pytest.approx(-0.0458, abs=0.005)
-    assert ours["beta_s"] == pytest.approx(0.0137, abs=0.005)
-    # Pinned: root coning 0.076 (paper 0.047).  With the A- graded I_beta and K_beta the hinge
+    assert ours["phi_A"] == pytest.approx(-0.0453, abs=0.005)
+    assert ours["beta_s"] == pytest.approx(0.0132, abs=0.005)
+    # Pinned: root coning 0.070 (paper 0.047).  With the A- graded I_beta and K_beta the hinge
     # moment of the hover thrust (~T/4 at ~0.7 R) over the centrifugal stiffness I_beta Omega^2
     # + K_beta gives ~0.075; the paper's value needs a ~40 % stiffer flap hinge.
-    assert ours["beta_0"] == pytest.approx(0.0759, abs=0.005)
+    assert ours["beta_0"] == pytest.approx(0.0697, abs=0.005)
     tip_moment = ours["theta_0"] and params.mass * params.gravity / 4 * 0.7 * params.blade_length
     assert ours["beta_0"] == pytest.approx(
         tip_moment / (params.flap_inertia * params.omega**2 + params.flap_spring), rel=0.15
@@ -69,12 +69,12 @@ def test_80kt_trim_against_eq25(params):
     assert 0.02 < tilt < 0.05
     assert abs(paper["beta_c"] - paper["theta_A"]) < 0.002
     pinned = {
-        "theta_0": 0.2137,
-        "theta_c": 0.0486,
-        "theta_s": -0.0944,
-        "theta_A": 0.0122,
-        "beta_0": 0.0678,
-        "beta_c": 0.0467,
+        "theta_0": 0.2135,
+        "theta_c": 0.0476,
+        "theta_s": -0.0916,
+        "theta_A": 0.0105,
+        "beta_0": 0.0646,
+        "beta_c": 0.0404,
     }
     for k, v in pinned.items():
         assert ours[k] == pytest.approx(v, abs=0.005), k
@@ -104,7 +104,7 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 
     got = np.array(sorted((complex(*z) for z in modes["hover"]["flight_modes"]), key=key))
     want = np.array(
-        sorted([-2.559 + 0.418j, 0.165 + 0.717j, 0.013 + 0.410j, -0.114, -0.343], key=key)
+        sorted([-2.551 + 0.321j, 0.165 + 0.716j, 0.015 + 0.410j, -0.113, -0.343], key=key)
     )
     np.testing.assert_allclose(got, want, atol=0.03)
 

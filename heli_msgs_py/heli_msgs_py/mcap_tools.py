@@ -81,10 +81,24 @@ def mcap_files(path: str | Path) -> list[Path]:
     return files
 
 
-def _reader(stream: Any) -> Any:
-    from mcap.reader import make_reader
+_MAGIC = b"\x89MCAP0\r\n"
 
-    return make_reader(stream)
+
+def is_complete(file: Path) -> bool:
+    """Whether an MCAP file ends with the closing magic (its writer finished it)."""
+    size = file.stat().st_size
+    if size < 2 * len(_MAGIC):
+        return False
+    with open(file, "rb") as fh:
+        fh.seek(size - len(_MAGIC))
+        return fh.read() == _MAGIC
+
+
+def _reader(stream: Any, complete: bool = True) -> Any:
+    """A seeking reader (uses the summary) or, for an unfinished file, a linear one."""
+    from mcap.reader import NonSeekingReader, make_reader
+
+    return make_reader(stream) if complete else NonSeekingReader(stream)
 
 
 def _raw_messages(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[tuple]:
@@ -94,10 +108,13 @@ def _raw_messages(path: str | Path, topics: Iterable[str] | None = None) -> Iter
     wanted = set(topics) if topics is not None else None
     for file in mcap_files(path):
         with open(file, "rb") as stream:
+            complete = is_complete(file)
             try:
-                reader = _reader(stream)
-                yield from reader.iter_messages(
-                    topics=list(wanted) if wanted is not None else None
+                # An unfinished file is read in write order (= receive order): sorting would
+                # hold every message back until the end, which a truncated file never reaches.
+                yield from _reader(stream, complete).iter_messages(
+                    topics=list(wanted) if wanted is not None else None,
+                    log_time_order=complete,
                 )
             except (McapError, EOFError, ValueError, OSError) as err:
                 print(f"heli mcap: {file}: stopped reading at a damaged or truncated record "
@@ -194,6 +211,8 @@ def read_run(path: str | Path) -> dict[str, np.ndarray]:
 
 
 def _summary(file: Path) -> Any:
+    if not is_complete(file):
+        return None
     with open(file, "rb") as stream:
         try:
             return _reader(stream).get_summary()

@@ -152,3 +152,25 @@ def test_recorder_without_messages_and_bad_arguments(
         )
         assert proc.returncode == 2
         assert needle in proc.stderr
+
+
+def test_hard_killed_recorder_keeps_its_completed_chunks(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
+    """SIGKILL gives no chance to close: our reader still reads every completed chunk."""
+    from heli_msgs_py.mcap_tools import is_complete, read_run
+
+    out = tmp_path / "bag"
+    rec = start_recorder(out, ros_env)
+    peer = start_peer(ros_env, 300, "--all", "--period", "0.001")
+    pout, perr = peer.communicate(timeout=60)
+    assert peer.returncode == 0, perr
+    rec.kill()
+    rec.wait()
+    files = list(out.glob("*.mcap"))
+    assert len(files) == 1 and not is_complete(files[0])
+    data = read_run(out)
+    m = int(data["state_count"])
+    assert m >= 100  # 300 ticks are about 3 chunks of 256 KiB; the last one is lost
+    for k in range(m):
+        np.testing.assert_array_equal(data["state"][k], values(k, 41))

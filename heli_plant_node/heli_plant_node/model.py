@@ -135,11 +135,12 @@ def evaluate(
     rho_a2 = 2.0 * params.air_density * params.disc_area
     n_lam = 1 if average else K
 
-    def residual(lam: np.ndarray) -> tuple[np.ndarray, object]:
+    def residual(lam: np.ndarray, full: bool = False) -> tuple[np.ndarray, object]:
         lam_k = np.broadcast_to(lam, (K,)) if average else lam
         chi, lamc = inflow_mod.wake_skew(params, vel_s, lam_k)
-        aero = ctx.loads(lam_k, lamc)
-        t = aero.thrust.mean(keepdims=True) if average else aero.thrust
+        aero = ctx.loads(lam_k, lamc) if full else None
+        t_k = aero.thrust if full else ctx.thrust(lam_k, lamc)
+        t = t_k.mean(keepdims=True) if average else t_k
         res = t / rho_a2 - lam * np.sqrt(vel_s[0] ** 2 + vel_s[1] ** 2 + (lam - vel_s[2]) ** 2)
         return res, (aero, chi, lamc, t)
 
@@ -151,7 +152,7 @@ def evaluate(
         lam = np.full(n_lam, float(lambda_guess))
     if lambda_fixed is not None:
         lam = np.full(n_lam, float(lambda_fixed))
-        res, (aero, chi, lamc, thrust) = residual(lam)
+        res, (aero, chi, lamc, thrust) = residual(lam, full=True)
         return _assemble(
             params,
             geo,
@@ -192,7 +193,7 @@ def evaluate(
         raise ModelError(
             f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
         )
-    res, (aero, chi, lamc, thrust) = residual(lam)
+    res, (aero, chi, lamc, thrust) = residual(lam, full=True)
     return _assemble(
         params,
         geo,

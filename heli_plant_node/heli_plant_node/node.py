@@ -69,20 +69,30 @@ class PlantNode(HeliNode):
     PARAMS = (
         ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
         ParamSpec("mode", "lockstep", "lockstep | realtime", one_of("lockstep", "realtime")),
-        ParamSpec("rate", 1.0, "realtime: ticks at 27 Hz x rate (simulated s per wall s)",
-                  positive),
-        ParamSpec("duration", 0.0, "simulated seconds to run; 0 = the scenario's duration",
-                  non_negative),
+        ParamSpec(
+            "rate", 1.0, "realtime: ticks at 27 Hz x rate (simulated s per wall s)", positive
+        ),
+        ParamSpec(
+            "duration", 0.0, "simulated seconds to run; 0 = the scenario's duration", non_negative
+        ),
         ParamSpec("seed", -1, "noise seed; -1 = the scenario's"),
-        ParamSpec("wait_for_peers", True,
-                  "before tick 0 wait for the MPC and reference nodes to subscribe"),
+        ParamSpec(
+            "wait_for_peers",
+            True,
+            "before tick 0 wait for the MPC and reference nodes to subscribe",
+        ),
         ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
         ParamSpec("startup_timeout_s", 60.0, "give up when peers have not come by then", positive),
-        ParamSpec("command_timeout_s", 10.0,
-                  "lockstep: give up when the command for t_k has not come by then", positive),
+        ParamSpec(
+            "command_timeout_s",
+            10.0,
+            "lockstep: give up when the command for t_k has not come by then",
+            positive,
+        ),
         ParamSpec("stats_file", "", "write a JSON run summary here at exit ('' = none)"),
-        ParamSpec("diagnostics_every", 1, "publish /diagnostics every N ticks (0 = never)",
-                  non_negative),
+        ParamSpec(
+            "diagnostics_every", 1, "publish /diagnostics every N ticks (0 = never)", non_negative
+        ),
     )
 
     def __init__(self) -> None:
@@ -109,17 +119,27 @@ class PlantNode(HeliNode):
         rec = 1 if p["recording"] else 0
         peers = p["wait_for_peers"]
         # /clock: only the recorder is waited for (the nodes work from stamps, not the clock)
-        self.pub_clock = self.publisher(ClockMsg, topics.CLOCK, profile(topics.CLOCK),
-                                        peers=rec if peers else 0)
-        self.pub_state = self.publisher(JointState, topics.STATE, profile(topics.STATE),
-                                        peers=rec if peers else 0)
-        self.pub_meas = self.publisher(JointState, topics.MEASUREMENT,
-                                       profile(topics.MEASUREMENT),
-                                       peers=(2 + rec) if peers else 0)
-        self.pub_diag = self.publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                       profile(topics.DIAGNOSTICS), peers=rec if peers else 0)
-        self.create_subscription(JointState, topics.COMMAND, self._on_command,
-                                 profile(topics.COMMAND))
+        self.pub_clock = self.publisher(
+            ClockMsg, topics.CLOCK, profile(topics.CLOCK), peers=rec if peers else 0
+        )
+        self.pub_state = self.publisher(
+            JointState, topics.STATE, profile(topics.STATE), peers=rec if peers else 0
+        )
+        self.pub_meas = self.publisher(
+            JointState,
+            topics.MEASUREMENT,
+            profile(topics.MEASUREMENT),
+            peers=(2 + rec) if peers else 0,
+        )
+        self.pub_diag = self.publisher(
+            DiagnosticArray,
+            topics.DIAGNOSTICS,
+            profile(topics.DIAGNOSTICS),
+            peers=rec if peers else 0,
+        )
+        self.create_subscription(
+            JointState, topics.COMMAND, self._on_command, profile(topics.COMMAND)
+        )
         # tick bookkeeping
         self.k = 0
         self.t_ns = 0  # stamp of the current tick
@@ -137,6 +157,8 @@ class PlantNode(HeliNode):
         self.run_wall_end = 0.0
         self.finished = False
         self._timer = None
+        self.first_sent_wall = math.nan
+        self.first_answer_s = math.nan
         if not self.lockstep:
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self._gate_timer = self.create_timer(0.01, self._realtime_start, clock=steady)
@@ -159,7 +181,10 @@ class PlantNode(HeliNode):
             return
         if not self.awaiting or cmd.stamp_ns != self.t_ns:
             return  # late (real time: already counted as missed) or stray
-        self.latencies_s.append(time.monotonic() - self.sent_wall)
+        if self.lockstep or self._timer is not None:
+            self.latencies_s.append(time.monotonic() - self.sent_wall)
+        else:  # real time, the start-up answer to tick 0 (not a deadline)
+            self.first_answer_s = time.monotonic() - self.sent_wall
         self.command = cmd.values
         if not self.lockstep:
             self._publish_rest()
@@ -259,15 +284,34 @@ class PlantNode(HeliNode):
 
     # -- real time --------------------------------------------------------------------------
     def _realtime_start(self) -> None:
-        self._check_startup()
-        if not self.gate.opened or self._timer is not None:
+        """Start-up of real time: gate, then (with peers) the first measurement answered."""
+        if self._timer is not None:
             return
+        if not self.gate.opened:
+            self._check_startup()
+            if not self.gate.opened:
+                return
+            self._publish_tick()  # tick 0
+            self.first_sent_wall = time.monotonic()
+            if not self.params["wait_for_peers"]:
+                self._start_timer()
+            return
+        # waiting for the answer to tick 0: it proves the whole chain is up (the MPC's own
+        # publishers matched, the first reference in, the first solve done)
+        if self.command is not None:
+            self._start_timer()
+        elif time.monotonic() - self.first_sent_wall > self.params["command_timeout_s"]:
+            self.get_logger().error(
+                f"real time start-up: no answer to the first measurement within "
+                f"{self.params['command_timeout_s']} s; is the MPC node running?")
+            self.request_stop(EXIT_RUNTIME)
+
+    def _start_timer(self) -> None:
         self._gate_timer.cancel()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        period = self.dt / self.params["rate"]
         self.run_wall_start = time.monotonic()
-        self._publish_tick()
-        self._timer = self.create_timer(period, self._realtime_tick, clock=steady)
+        self._timer = self.create_timer(self.dt / self.params["rate"], self._realtime_tick,
+                                        clock=steady)
 
     def _realtime_tick(self) -> None:
         if self.finished:
@@ -313,6 +357,7 @@ class PlantNode(HeliNode):
             "speed_x_realtime": sim / wall if wall > 0 else math.nan,
             "missed_deadlines": self.missed,
             "rejected_commands": self.rejected,
+            "first_answer_s": self.first_answer_s,
             "latency_count": int(lat.size),
             "latency_median_s": float(np.median(lat)) if lat.size else math.nan,
             "latency_p99_s": float(np.percentile(lat, 99)) if lat.size else math.nan,

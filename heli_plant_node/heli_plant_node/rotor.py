@@ -242,8 +242,7 @@ class AeroContext:
         self.theta = pitch(params, geo, u, kin.psi_i)
         self.coscyc = np.cos(kin.psi_i)[..., None] * kin.r_hub_station / params.radius
 
-    def loads(self, lambda0: np.ndarray, lambdac: np.ndarray) -> BladeAero:
-        """Strip forces for downwash lambda0 + lambdac (r/R) cos(psi) (K,) each."""
+    def _strip(self, lambda0: np.ndarray, lambdac: np.ndarray):
         prm, kin = self.params, self.kin
         lam = lambda0[:, None, None] + lambdac[:, None, None] * self.coscyc
         # downwash velocity -lam e_u -> air velocity component; t_hat, n_hat z-components
@@ -254,5 +253,17 @@ class AeroContext:
         lift = q * prm.lift_slope * (th * ut * ut - up * ut)
         lift_phi = q * prm.lift_slope * (th * ut * up - up * up)
         drag = q * (prm.profile_drag * ut * ut + prm.drag_rise * (th * ut - up) ** 2)
-        f = lift[..., None] * kin.n_hat - (lift_phi + drag)[..., None] * kin.t_hat
+        return lift, lift_phi + drag
+
+    def thrust(self, lambda0: np.ndarray, lambdac: np.ndarray) -> np.ndarray:
+        """Aerodynamic force along the shaft (up), (K,): the e_u component of :meth:`loads`."""
+        normal, chordwise = self._strip(lambda0, lambdac)
+        kin = self.kin
+        return (normal * kin.n_hat[..., 2] - chordwise * kin.t_hat[..., 2]).sum(axis=(1, 2))
+
+    def loads(self, lambda0: np.ndarray, lambdac: np.ndarray) -> BladeAero:
+        """Strip forces for downwash lambda0 + lambdac (r/R) cos(psi) (K,) each."""
+        normal, chordwise = self._strip(lambda0, lambdac)
+        kin = self.kin
+        f = normal[..., None] * kin.n_hat - chordwise[..., None] * kin.t_hat
         return BladeAero(f, f[..., 2].sum(axis=(1, 2)))

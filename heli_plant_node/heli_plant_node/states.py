@@ -15,10 +15,7 @@ _ROTOR_DOF = ("beta", "zeta", "beta2", "beta3")
 
 FUSELAGE_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
 ROTOR_NAMES: tuple[str, ...] = tuple(
-    name
-    for dof in _ROTOR_DOF
-    for comp in _MBC
-    for name in (f"{dof}_{comp}", f"{dof}_{comp}_dot")
+    name for dof in _ROTOR_DOF for comp in _MBC for name in (f"{dof}_{comp}", f"{dof}_{comp}_dot")
 )
 STATE_NAMES: tuple[str, ...] = FUSELAGE_NAMES + ROTOR_NAMES
 INPUT_NAMES: tuple[str, ...] = ("theta_0", "theta_c", "theta_s", "theta_T")
@@ -29,9 +26,7 @@ N_INPUTS = len(INPUT_NAMES)
 N_MEASURED = len(MEASURED)
 assert N_STATES == 41 and N_INPUTS == 4
 
-STATE_UNITS: tuple[str, ...] = (
-    ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("rad", "rad/s") * 16
-)
+STATE_UNITS: tuple[str, ...] = ("m/s",) * 3 + ("rad/s",) * 3 + ("rad",) * 3 + ("rad", "rad/s") * 16
 INPUT_UNITS: tuple[str, ...] = ("rad",) * 4
 
 #: Slices into the state vector.

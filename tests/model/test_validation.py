@@ -98,6 +98,7 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
     assert m2["ours"][0] > 0 and m2["ours"][1] > 0.3  # unstable oscillation
     assert hover[(-0.1514, 0.0)]["ours"][0] < 0 and hover[(-0.1514, 0.0)]["ours"][1] == 0
     assert abs(m1["freq_error"]) < 0.3 and abs(m2["freq_error"]) < 0.15
+
     # pinned values (rad/s)
     def key(z):
         return (z.real, z.imag)

@@ -126,8 +126,9 @@ def main(argv: list[str] | None = None) -> int:
             progress.label = f"{s.name} {s.plant}"
         try:
             res = run_study(s, progress=progress)
-        except (StudyError, ConfigError) as exc:
-            failures.append(f"{s.name} ({s.plant}): {exc}")
+        except Exception as exc:  # a run that cannot start: reported, the others still run
+            kind = "" if isinstance(exc, (StudyError, ConfigError)) else f"{type(exc).__name__}: "
+            failures.append(f"{s.name} ({s.plant}): {kind}{exc}")
             if progress:
                 progress.next()
             continue

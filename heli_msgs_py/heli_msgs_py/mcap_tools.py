@@ -17,7 +17,10 @@ Python API (reading needs only the ``mcap`` and ``mcap-ros2-support`` packages, 
   ``state`` (N, 41), ``measurement`` (N, 9), ``reference`` (N, 3), ``command`` (N, 4), entries that
   a tick lacks are NaN; ``<key>_count`` (int arrays of shape ()) = messages seen per topic.
   ``command[k]`` is the command whose stamp is t_k (the one answering measurement k).
-- ``bag_info(path) -> dict``: what ``inspect`` prints (``--json`` prints this dict).
+- ``bag_info(path) -> dict``: what ``inspect`` prints (``--json`` prints this dict): files,
+  size_bytes, profile, library, has_summary, message_count, start_ns, end_ns, duration_s (receive
+  times), sim_start_s/sim_end_s (from /clock, None without it), topics [{topic, type, count,
+  rate_hz, serialization_format, offered_qos_profiles}].
 - ``iter_messages(path, topics=None)``: ``(topic, type, log_ns, publish_ns, decoded)`` in log
   time order; decoded objects have the message's fields as attributes.
 - ``export_csv(path, out_dir) -> list[Path]``.
@@ -274,6 +277,8 @@ def bag_info(path: str | Path) -> dict[str, Any]:
             "offered_qos_profiles": e["qos"],
         })
     profile, library = _header(files[0])
+    sim = [_stamp_ns(m.clock) for _, _, _, _, m in iter_messages(path, [tp.CLOCK])] \
+        if per.get(tp.CLOCK, {}).get("count") else []
     return {
         "files": [str(f) for f in files],
         "size_bytes": sum(f.stat().st_size for f in files),
@@ -284,6 +289,8 @@ def bag_info(path: str | Path) -> dict[str, Any]:
         "start_ns": first or 0,
         "end_ns": last or 0,
         "duration_s": ((last - first) / _NS) if first is not None else 0.0,
+        "sim_start_s": min(sim) / _NS if sim else None,
+        "sim_end_s": max(sim) / _NS if sim else None,
         "topics": topics_out,
     }
 
@@ -310,6 +317,9 @@ def format_info(info: dict[str, Any]) -> str:
         f"End:               {stamp(info['end_ns'])} ({info['end_ns']})",
         f"Messages:          {info['message_count']}",
     ]
+    if info.get("sim_end_s") is not None:
+        lines.append(f"Simulated time:    {info['sim_start_s']:.6f} s .. {info['sim_end_s']:.6f} s "
+                     "(/clock)")
     if not info["has_summary"]:
         lines.append("Summary:           no summary (writer did not close the file); read linearly")
     width = max((len(t["topic"]) for t in info["topics"]), default=0)

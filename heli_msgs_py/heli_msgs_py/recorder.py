@@ -234,19 +234,21 @@ class Recorder:
         self.last_message_time: float | None = None
         self._subs = []
         for (topic, type_name), cls in zip(topics, classes):
-            cid = self.writer.add_topic(topic, type_name)
-            self._subs.append(
-                node.create_subscription(
-                    cls, topic, self._callback(cid), qos.recorder_profile(topic, depth), raw=True
-                )
+            channel: list[int] = []
+            sub = node.create_subscription(
+                cls, topic, self._callback(channel), qos.recorder_profile(topic, depth), raw=True
             )
+            # Record under the resolved name (namespaces, --ros-args -r remappings), as rosbag2.
+            channel.append(self.writer.add_topic(sub.topic_name, type_name, [qos.spec_for(topic)]))
+            self._subs.append(sub)
 
-    def _callback(self, cid: int) -> Any:
+    def _callback(self, channel: list[int]) -> Any:
         writer = self.writer
 
         def on_message(data: bytes, info: Any) -> None:
-            if writer.closed:
+            if writer.closed or not channel:
                 return
+            cid = channel[0]
             recv = int(info.get("received_timestamp") or 0) or time.time_ns()
             sent = int(info.get("source_timestamp") or 0) or recv
             writer.write(cid, data, recv, sent)

@@ -10,9 +10,12 @@ Run it as its own process (what the launcher does)::
 ``subprocess.Popen``. The process prints one line ``READY <dir>`` on stdout once its subscriptions
 exist, then records until SIGINT (Ctrl-C), SIGTERM or SIGHUP, ``--duration`` seconds, or
 ``--idle-timeout`` seconds without a message (after the first one). On any of these it takes the
-messages already delivered, closes the MCAP file (summary, statistics) and writes
-``metadata.yaml``, prints ``CLOSED <dir> <n> messages`` and exits 0. A publisher that dies does not
-disturb it. Exit status 2: bad arguments or an output directory that is not empty.
+messages already delivered (until 0.2 s pass without one, at most ``DRAIN_MAX_S`` = 10 s),
+closes the MCAP file (summary, statistics), writes ``metadata.yaml``, prints
+``CLOSED <dir> <n> messages (<why>)`` and exits 0; further signals are ignored while it closes.
+A publisher that dies does not disturb it; a SIGKILLed recorder leaves an unfinished file whose
+completed chunks ``heli mcap`` still reads. Exit status 2: bad arguments or an output
+directory that is not empty.
 
 In-process use (a node you spin yourself)::
 
@@ -48,6 +51,8 @@ from heli_msgs_py.topics import RUN_TOPICS, TopicError, normalize_type, spec
 _LIBRARY = "heli_msgs_py.recorder"
 #: Chunk size: small chunks reach the disk often (a hard kill loses at most one chunk).
 CHUNK_SIZE = 256 * 1024
+#: Longest time spent taking queued messages after a stop signal (a launcher should wait longer).
+DRAIN_MAX_S = 10.0
 
 
 class RecorderError(RuntimeError):
@@ -310,6 +315,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the recorder process until a stop signal; see the module docstring."""
+    # First of all: a stop signal that arrives while rclpy loads still ends in a closed bag.
+    stop: list[str] = []
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        if not stop:
+            stop.append(signal.Signals(signum).name)
+
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, on_signal)
+
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
@@ -326,15 +341,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RecorderError as err:
         print(f"heli_recorder: {err}", file=sys.stderr)
         return 2
-
-    stop: list[str] = []
-
-    def on_signal(signum: int, _frame: Any) -> None:
-        if not stop:
-            stop.append(signal.Signals(signum).name)
-
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(sig, on_signal)
 
     rclpy.init(args=["heli_recorder", *argv], signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node(args.node_name)
@@ -362,15 +368,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             if now - last_flush > 0.5:
                 recorder.writer.flush()
                 last_flush = now
-        # Take what was already delivered to the subscriptions before closing.
+        # Take what was already delivered to the subscriptions (up to RECORDER_DEPTH per topic
+        # may be queued when the recorder lagged): drain until 0.2 s pass without a message.
         before, quiet_since = -1, time.monotonic()
-        deadline = quiet_since + 1.0
+        deadline = quiet_since + DRAIN_MAX_S
         while time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.01)
             total = sum(recorder.counts.values())
             if total != before:
                 before, quiet_since = total, time.monotonic()
-            elif time.monotonic() - quiet_since > 0.1:
+            elif time.monotonic() - quiet_since > 0.2:
                 break
         return 0
     finally:

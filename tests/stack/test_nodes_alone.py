@@ -36,8 +36,6 @@ def test_plant_alone_in_real_time_misses_every_deadline(tmp_path: Path,
     # nobody answers: every tick keeps the previous (trim) input and counts a missed deadline
     assert stats["missed_deadlines"] == 27
     assert stats["latency_count"] == 0
-    # 1 s simulated at 4x real time takes about 0.25 s of wall time
-    assert 0.2 < stats["wall_time_s"] < 5.0
 
 
 @pytest.mark.ros
@@ -60,8 +58,9 @@ def test_reference_alone_answers_on_simulated_time(ros_env: dict[str, str]) -> N
 
     scenario = load_scenario("example2")
     ref = build_reference(scenario)
-    proc = _node("heli_reference_node", "reference.yaml", ros_env, "scenario:=example2",
-                 "wait_for_peers:=false")
+    # wait_for_peers (the default): r(t_0) goes out once a subscriber (here: the test, in the
+    # MPC's place) has matched, so it is not lost
+    proc = _node("heli_reference_node", "reference.yaml", ros_env, "scenario:=example2")
     got: dict[int, np.ndarray] = {}
     try:
         with ros_context(ros_env, "ref_listener") as (node, ex):

@@ -20,7 +20,11 @@ bend_spring_1 is held, not fitted: the trim fit is flat in it (sum of squared sc
 optimum puts a bending mode at ~15/rev that forces 8 RK4 substeps per tick; 1e5 gives bending
 modes at 2.5-8.3 /rev (fixed frame) and a stable 4-substep RK4.
 
-Usage:  python tools/calibrate_model.py [--config paper] [--write] [--max-nfev N]
+Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
+to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).
+
+Usage:  python tools/calibrate_model.py [--config paper|padfield] [--write] [--max-nfev N]
+        [--modes-only]
 With --write, the fitted values go into config/helicopter/puma_<config>.yaml with the source
 "calibrated: tools/calibrate_model.py (eq. 25 trims), residual ...".
 """
@@ -187,13 +191,103 @@ def write_yaml(config: str, values: dict, note: str) -> None:
     path.write_text(text)
 
 
+#: stage 3 (--modes): fuselage and tail values fitted to a Table 1 column
+MODE_FIT = {
+    "fuselage_lift_factor": (-1.0, 1.0),
+    "fuselage_height": (1.5, 3.0),
+    "fuselage_cd_pressure": (0.05, 1.5),
+    "tail_hub_drag_area": (0.01, 1.0),
+}
+
+
+class ModeFit:
+    """Table 1 column (``ours`` for paper, ``padfield`` for padfield): frequency errors / 0.15,
+    damping-ratio errors / 0.05 (real modes: relative error / 0.15), matched by assignment."""
+
+    def __init__(self, base, column: str) -> None:
+        self.base = base
+        self.column = column
+        self.table = yaml.safe_load(TARGETS_FILE.read_text())["table1_modes_rad_s"]
+        self.guess: dict = {}
+        self.calls = 0
+
+    def to_params(self, v):
+        return self.base.replace(**{k: float(x) for k, x in zip(MODE_FIT, v)})
+
+    def residuals(self, v) -> np.ndarray:
+        from heli_plant_node.linearize import linearize
+        from heli_plant_node.validation import flight_modes, match_modes
+
+        self.calls += 1
+        params = self.to_params(v)
+        out = []
+        for key, cond in CONDITIONS.items():
+            try:
+                if key in self.guess:
+                    res, z = trim_mod.solve_trim(params, cond, self.guess[key])
+                else:
+                    res = trim_mod.trim(params, cond)
+                    z = res.extra["unknowns"]
+                self.guess[key] = z
+                eig = flight_modes(linearize(params, res, check=False))
+            except ModelError:
+                return np.full(20, 1e2)
+            for m in match_modes(eig, self.table[key][self.column]):
+                t, o = m.target, m.ours
+                if abs(t.imag) > 0:
+                    out += [
+                        (abs(o) / abs(t) - 1) / 0.15,
+                        (-o.real / abs(o) + t.real / abs(t)) / 0.05,
+                    ]
+                else:
+                    out += [(abs(o) * np.sign(o.real) / t.real - 1) / 0.15, o.imag / abs(t) / 0.15]
+        return np.array(out)
+
+
+def fit_modes(base, column: str, max_nfev: int):
+    fit = ModeFit(base, column)
+    x0 = np.clip(
+        [getattr(base, k) for k in MODE_FIT],
+        [b[0] for b in MODE_FIT.values()],
+        [b[1] for b in MODE_FIT.values()],
+    )
+    r0 = fit.residuals(x0)
+    sol = least_squares(
+        fit.residuals,
+        x0,
+        bounds=([b[0] for b in MODE_FIT.values()], [b[1] for b in MODE_FIT.values()]),
+        diff_step=1e-2,
+        max_nfev=max_nfev,
+    )
+    return fit.to_params(sol.x), r0, sol
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default="paper")
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--max-nfev", type=int, default=60)
+    ap.add_argument(
+        "--modes-only",
+        action="store_true",
+        help="only stage 3: fuselage/tail values to Table 1 (paper: 'ours', padfield: 'padfield')",
+    )
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
+    if args.modes_only:
+        column = "padfield" if args.config == "padfield" else "ours"
+        params, r0, sol = fit_modes(load_helicopter(args.config), column, args.max_nfev)
+        print(f"stage 3: Table 1 '{column}' column, {time.perf_counter() - t0:.1f} s")
+        print(f"cost: start {np.sum(r0**2):.2f} -> {np.sum(sol.fun**2):.2f}")
+        values = {k: getattr(params, k) for k in MODE_FIT}
+        for k, v in values.items():
+            print(f"  {k:24s} -> {v:.6g}")
+        print("scaled residuals:", " ".join(f"{r:+.2f}" for r in sol.fun))
+        if args.write:
+            rms = float(np.sqrt(np.mean(sol.fun**2)))
+            note = f"tools/calibrate_model.py --modes-only, Table 1 {column}, rms {rms:.2f}"
+            write_yaml(args.config, values, note)
+        return 0
     seg, seg_res = fit_segments(load_helicopter(args.config))
     print("stage 1: segment fractions from appendix B_p (hover, frozen inflow):")
     for k, v in seg.items():

@@ -18,15 +18,15 @@ parameters:
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
   hinge_offset: {value: 0.285, unit: m, source: "model_data.md e/R 0.033-0.038, grade D (0.038 R)"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds of R - e (paper eq. 8, n = 3, lengths unpublished)"}
-  segment_fraction_2: {value: 0.3333333333, unit: "-", source: "design choice: equal thirds"}
+  segment_fraction_1: {value: 0.314839, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  segment_fraction_2: {value: 0.456425, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 390000.0, unit: N m/rad, source: "unpublished; initial guess from the hover zeta_0 of eq. 25"}
-  lag_damper: {value: 3300.0, unit: N m s/rad, source: "unpublished; initial guess ~20% critical"}
-  bend_spring_1: {value: 400000.0, unit: N m/rad, source: "unpublished; initial guess"}
-  bend_spring_2: {value: 200000.0, unit: N m/rad, source: "unpublished; initial guess"}
-  bend_damper_1: {value: 1000.0, unit: N m s/rad, source: "unpublished; initial guess"}
-  bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
+  lag_spring: {value: 379420.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  lag_damper: {value: 3300.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  bend_spring_1: {value: 100000.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  bend_spring_2: {value: 154898.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  bend_damper_1: {value: 1000.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  bend_damper_2: {value: 500.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
   drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
@@ -35,17 +35,17 @@ parameters:
   wake_skew_gain: {value: 1.4726216, unit: "-", source: "Pitt-Peters 15 pi / 32 (model_data.md note 1)"}
   wake_skew_w_sign: {value: -1.0, unit: "-", source: "momentum sign: chi = atan(u / (lambda_0 - w)), consistent with eq. 11"}
   fuselage_length: {value: 14.06, unit: m, source: "model_data.md, grade B"}
-  fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
+  fuselage_height: {value: 2.48408, unit: "m", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.08, unit: "-", source: "unpublished; initial guess"}
-  fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
+  fuselage_cd_friction: {value: 0.0591951, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  fuselage_cd_pressure: {value: 0.500241, unit: "-", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
-  fuselage_lift_sign: {value: 1.0, unit: "-", source: "slender-body theory (Munk): V_1 = axial flow speed"}
-  tail_thrust_gain: {value: 35000.0, unit: N/rad, source: "unpublished; initial guess"}
+  fuselage_lift_factor: {value: 0.438579, unit: "-", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07"}
+  tail_thrust_gain: {value: 37125.8, unit: "N/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
-  tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}
+  tail_hub_drag_area: {value: 0.113659, unit: "m^2", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07"}
   tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md, grade B/C"}
   tailplane_arm: {value: 8.9, unit: m, source: "model_data.md, grade B/C"}
   tailplane_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B/C"}

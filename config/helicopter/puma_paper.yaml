@@ -41,7 +41,7 @@ parameters:
   fuselage_cd_friction: {value: 0.0591951, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
-  fuselage_lift_sign: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
+  fuselage_lift_factor: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
   tail_thrust_gain: {value: 37125.8, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.64"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}

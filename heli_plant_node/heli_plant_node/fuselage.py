@@ -5,12 +5,14 @@ Profile R_f(s) = 2 d (sqrt(s/l) - s/l) (eq. 13), s from the nose along the fusel
 V = -(V_A + omega x r_AS) + [0, 0, k lambda_0] (eqs. 14-15) with k = fuselage_downwash_factor:
 air moving down past the fuselage gives a download (the physical sign; model_data.md note 4).
 
-Decision on eq. 12's slender-body lift term: with fuselage_lift_sign = +1 we use V_1 = the axial
-flow speed from nose to tail (-V . x_A), so that the forebody (dR_f/ds > 0) is pushed along the
-crossflow: the classical destabilising Munk moment.  With -1, V_1 is the parallel component of the
-local air velocity V exactly as eq. 12 is printed, which reverses the term (a stabilising moment);
-the `paper` configuration uses the literal form, since the paper's 80 kt modes are all stable with
-no fin or tailplane in its model (Table 1).
+Decision on eq. 12's slender-body lift term, scaled by fuselage_lift_factor k in [-1, 1]: with
+k = +1, V_1 is the axial flow speed from nose to tail (-V . x_A), so that the forebody
+(dR_f/ds > 0) is pushed along the crossflow: the classical destabilising Munk moment.  With
+k = -1, V_1 is the parallel component of the local air velocity V exactly as eq. 12 is printed,
+which reverses the term (a stabilising moment); the `paper` configuration uses the literal form,
+since the paper's 80 kt modes are all stable with no fin or tailplane in its model (Table 1).
+Values between model the well-known overestimate of slender-body theory for bluff fuselages
+(viscous crossflow; the `padfield` value is fitted, tools/calibrate_model.py).
 
 Quadrature: the substitution s = l t^2 removes the square root, R_f = 2 d (t - t^2) and
 ds = 2 l t dt, so the integrands are smooth in t; Gauss-Legendre with 10 nodes on t in [0, 1].
@@ -60,7 +62,7 @@ def fuselage_loads(
     speed = np.linalg.norm(air, axis=-1)
     perp = np.linalg.norm(v_perp, axis=-1)
     lift = (
-        params.fuselage_lift_sign
+        params.fuselage_lift_factor
         * rho
         * v_perp
         * (-v1)[..., None]

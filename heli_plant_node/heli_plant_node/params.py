@@ -63,7 +63,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "fuselage_cd_friction": ("nonneg", "-"),
     "fuselage_cd_pressure": ("nonneg", "-"),
     "fuselage_downwash_factor": ("nonneg", "-"),
-    "fuselage_lift_sign": ("any", "-"),
+    "fuselage_lift_factor": ("any", "-"),
     "tail_thrust_gain": ("pos", "N/rad"),
     "tail_arm": ("pos", "m"),
     "tail_height": ("any", "m"),
@@ -129,7 +129,7 @@ class HelicopterParams:
     fuselage_cd_friction: float
     fuselage_cd_pressure: float
     fuselage_downwash_factor: float
-    fuselage_lift_sign: float
+    fuselage_lift_factor: float
     tail_thrust_gain: float
     tail_arm: float
     tail_height: float
@@ -162,8 +162,10 @@ class HelicopterParams:
             )
         if self.n_azimuth < 8 or self.n_azimuth % 4:
             raise ConfigError("n_azimuth: use a multiple of 4, at least 8 (full-revolution mean)")
-        if self.fuselage_lift_sign not in (-1.0, 1.0):
-            raise ConfigError("fuselage_lift_sign: +1 (Munk, destabilising) or -1 (eq. 12 literal)")
+        if not -1.0 <= self.fuselage_lift_factor <= 1.0:
+            raise ConfigError(
+                "fuselage_lift_factor: in [-1, 1] (+1 Munk slender-body, -1 eq. 12 literal)"
+            )
         if self.wake_skew_w_sign not in (-1.0, 1.0):
             raise ConfigError("wake_skew_w_sign: +1 (paper eq. 10: w + lambda_0) or -1")
         if self.Ixz**2 >= self.Ixx * self.Izz:

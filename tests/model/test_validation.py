@@ -154,3 +154,20 @@ def test_b_against_appendix(bcomp):
             assert abs(e["frozen_error"]) <= 0.10, e
         if e["state"] == "zeta_c_dot" and e["input"] == 1:
             assert e["frozen_error"] == pytest.approx(-0.47, abs=0.08)
+
+
+def test_padfield_configuration_against_padfields_column():
+    """`padfield` (15 pi/32, shaft tilt, tailplane and fin, reduced Munk term) vs Padfield.
+
+    Target of issue 3: closer to Padfield than the paper's model on >= 7 of the 10 Table 1 entries.
+    Reached: 6 of 10 (hover 2 of 5: the hover modes are set by the rotor and inertias, which the
+    fuselage/empennage values cannot move; 80 kt 4 of 5).  Pinned at >= 6 so a regression fails.
+    """
+    res = mode_comparison(load_helicopter("padfield"))
+    closer = [m["closer_than_paper"] for d in res.values() for m in d["vs_padfield"]]
+    assert len(closer) == 10
+    assert sum(closer) >= 6
+    # every padfield-config flight mode at 80 kt that Padfield calls stable is stable or within
+    # 0.01 1/s of the axis in ours
+    for m in res["level_80kt"]["vs_padfield"]:
+        assert m["ours"][0] < 0.01

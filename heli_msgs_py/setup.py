@@ -19,6 +19,9 @@ setup(
     ),
     license="Apache-2.0",
     entry_points={
-        "console_scripts": ["heli = heli_msgs_py.cli:main"],
+        "console_scripts": [
+            "heli = heli_msgs_py.cli:main",
+            "heli_recorder = heli_msgs_py.recorder:main",
+        ],
     },
 )

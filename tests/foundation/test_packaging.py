@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = {
-    "heli_msgs_py": ["heli"],
+    "heli_msgs_py": ["heli", "heli_recorder"],
     "heli_plant_node": ["heli_plant_node"],
     "heli_reference_node": ["heli_reference_node"],
     "heli_mpc_node": ["heli_mpc_node"],
@@ -33,7 +33,7 @@ def test_heli_help_lists_subcommands() -> None:
 
 def test_console_scripts_installed() -> None:
     bindir = Path(sys.executable).parent
-    for exe in ["heli", "heli_plant_node", "heli_reference_node", "heli_mpc_node"]:
+    for exe in [e for exes in PACKAGES.values() for e in exes]:
         assert (bindir / exe).exists(), f"{exe} missing from {bindir}"
 
 

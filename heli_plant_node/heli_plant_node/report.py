@@ -6,6 +6,27 @@ from pathlib import Path
 
 import numpy as np
 
+CONTRADICTIONS = (
+    "Hover phi_A and beta_s (eq. 25: -0.0057, 0.0021): they balance a tail-rotor side force of"
+    " only ~0.4 kN, while the printed yaw balance (theta_T = 0.0952, ~30 kN m rotor torque at a"
+    " ~9 m arm) needs ~3.4 kN (model_data.md note 6); our trim balances both, so phi_A ~ -0.045.",
+    "Hover beta_0 (0.047): with the A- graded flap inertia and spring, the hinge moment of the"
+    " hover thrust over I_beta Omega^2 + K_beta gives ~0.07; the printed value needs a ~40 %"
+    " stiffer flap hinge.",
+    "80 kt theta_A - beta_c = -0.0015 rad in eq. 25: a level tip-path plane, i.e. no propulsive"
+    " tilt although the fuselage has drag; our trim tilts the disc ~0.03 rad forward, with less"
+    " collective (0.21, Padfield's Puma ~0.2) than the printed 0.249.",
+    "Appendix B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39, 0.39) is"
+    " only possible with a frozen inflow; our default eliminates the inflow (eq. 11), which"
+    " reduces the collective column by the inflow feedback, so B is reported both ways.",
+    "40 kt lag rows of B_p stay at the hover value (0.091-0.096); ours halve with the inflow"
+    " velocity U_P (the in-plane force dL U_P / U_T of eq. 7).",
+    "Table 1: the paper's 'our model' column is not reproduced within 15 % / 0.05; the kinds of"
+    " modes are (two unstable hover oscillations, stable real modes); see the tables above.",
+    "Hover chi, lambda_c: the paper's 'hover' speed is not printed; 0.534 kt is inferred from"
+    " its chi = 0.0237 (model_data.md note 3).",
+)
+
 
 def write_plots(result: dict, out: Path) -> list[Path]:
     import matplotlib
@@ -127,6 +148,11 @@ def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
                 f"{e['eliminated_error']:+.2f} | {e['frozen']:.4g} | {e['frozen_error']:+.2f} |"
             )
         lines.append("")
+    lines += (
+        ["## Where the paper's numbers cannot all be met (and why)", ""]
+        + [f"- {t}" for t in CONTRADICTIONS]
+        + [""]
+    )
     lines += ["## Figures", ""] + [f"![{p.stem}]({p.name})" for p in pngs]
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n")

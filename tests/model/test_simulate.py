@@ -72,3 +72,27 @@ def test_lighter_plant_uses_its_own_trim(setup):
     for _ in range(5):
         plant.step(r9.u_trim)
     assert np.abs(plant.deviation[0:6]).max() < 0.05
+
+
+def test_averaged_trim_is_near_equilibrium_of_the_periodic_model_at_40kt():
+    """Gaonkar-Peters: the constant-coefficient trim holds the periodic plant close at 40 kt.
+
+    Over 1 s at the trim input the 4/rev forcing of the periodic model moves the fuselage states
+    by about 0.02 m/s and 0.002 rad/s (measured), and a small lateral-cyclic step gives the
+    response of the linear model within 25 %.
+    """
+    p = load_helicopter("paper")
+    r = trim.trim(p, "level:40kt")
+    plant = NonlinearPlant(p, r)
+    for _ in range(27):
+        plant.step(r.u_trim)
+    d = plant.deviation
+    assert np.abs(d[0:3]).max() < 0.05 and np.abs(d[3:6]).max() < 0.005
+    plant.reset()
+    lin = LinearPlant(linearize(p, r))
+    du = np.array([0.0, 0.005, 0.0, 0.0])
+    for _ in range(10):
+        plant.step(r.u_trim + du)
+        lin.step(r.u_trim + du)
+    assert plant.deviation[3] == pytest.approx(lin.deviation[3], rel=0.25)  # roll rate
+    assert plant.deviation[6] == pytest.approx(lin.deviation[6], rel=0.25)  # roll angle

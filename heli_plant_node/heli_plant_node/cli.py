@@ -94,7 +94,10 @@ def cmd_validate(args) -> int:
             for k, d in res["trims"].items()
         },
         "modes_ok": {
-            k: {c: sum(m["ok"] for m in d[c]) for c in ("vs_ours", "vs_padfield")}
+            k: {
+                c: sum(m["ok"] for m in d[c])
+                for c in ("vs_ours", "vs_padfield", "vs_ours_frozen_inflow")
+            }
             for k, d in res["modes"].items()
         },
         "modes_closer_to_padfield_than_paper_model": sum(

@@ -117,9 +117,9 @@ def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
             )
         lines.append("")
     for key, data in result["modes"].items():
-        for col in ("vs_ours", "vs_padfield"):
+        for col in ("vs_ours", "vs_padfield", "vs_ours_frozen_inflow"):
             lines += [
-                f"## Flight modes {key} against Table 1 ({col[3:]})",
+                f"## Flight modes {key} against Table 1 ({col[3:].replace('_', ' ')})",
                 "",
                 "| Table 1 | ours | freq/real error | damping ratio error | ok |",
                 "|---|---|---|---|---|",

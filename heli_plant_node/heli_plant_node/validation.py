@@ -146,6 +146,12 @@ def mode_comparison(params: HelicopterParams) -> dict:
             "vs_ours": [m.as_dict() for m in match_modes(eigs, t[key]["ours"])],
             "vs_padfield": [m.as_dict() for m in match_modes(eigs, t[key]["padfield"])],
         }
+        # the paper's B_p points to a frozen inflow in its linearisation: compare that too
+        frozen = flight_modes(linearize(params, trim(params, cond), inflow="frozen"))
+        out[key]["flight_modes_frozen_inflow"] = [[float(z.real), float(z.imag)] for z in frozen]
+        out[key]["vs_ours_frozen_inflow"] = [
+            m.as_dict() for m in match_modes(frozen, t[key]["ours"])
+        ]
         # is our eigenvalue closer to Padfield's than the paper's own model is (Table 1 row-wise)?
         for m in out[key]["vs_padfield"]:
             i = [list(map(float, e)) for e in t[key]["padfield"]].index(m["target"])

@@ -110,6 +110,15 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
     np.testing.assert_allclose(got, want, atol=0.03)
 
 
+def test_frozen_inflow_reproduces_the_papers_heave_mode(modes):
+    """With lambda_0 frozen (as the paper's B_p implies) the hover heave subsidence moves from
+    -0.34 (Padfield -0.33) to -1.07, within 15 % of the paper's 4th mode -1.154."""
+    frozen = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours_frozen_inflow"]}
+    assert frozen[(-1.154, 0.0)]["ok"]
+    elim = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
+    assert not elim[(-1.154, 0.0)]["ok"]
+
+
 def test_rotor_modes_as_in_figure_6(modes):
     """Flap modes lie much farther from the imaginary axis than lag modes (paper, Figure 6)."""
     for key in ("hover", "level_80kt"):

@@ -52,11 +52,13 @@ mpc:
 # Kalman filter design. Its process noise is 100x the simulated one on purpose: it covers model
 # error (the plant change of examples 3 and 5, the nonlinear plant), so the filter follows the
 # measured angles; with the simulated intensities the estimated heading lagged the measured one by
-# up to 0.01 rad in example 3. Output-disturbance integrators ("auto": every measured output that
-# keeps the model detectable, all but psi) give offset-free tracking where a steady state exists.
+# up to 0.01 rad in example 3. Disturbance integrators "input" (constant force and moment errors in
+# the six rigid-body accelerations) give offset-free tracking where a steady state exists; against
+# "auto" (output integrators, MATLAB's default) they cut the nonlinear-plant tracking errors of
+# examples 4 and 5 by about 3x and the example 3 offsets by about 2x, and are equal elsewhere.
 estimator:
   kind: steady
-  disturbance: auto
+  disturbance: input
   process_std: {velocity: 2.0e-1, rate: 2.0e-3, angle: 2.0e-4, rotor: 1.0e-3}
   measurement_std: {velocity: 2.0e-2, rate: 5.0e-4, angle: 2.0e-4}
   disturbance_std: 1.0e-3

@@ -87,7 +87,8 @@ class Controller:
     # -- set-up -------------------------------------------------------------------------
     def _build(self) -> None:
         D = self.estimator.output_disturbance_map(_OUT_MEAS)
-        self.mpc = CondensedMPC(self.model, self._mpc_settings, D, (self.Ad, self.Bd))
+        self.mpc = CondensedMPC(self.model, self._mpc_settings, D, (self.Ad, self.Bd),
+                                self.estimator.state_disturbance_map())
         self.backend = make_backend(self._mpc_settings.backend, self.mpc.qp,
                                     self._mpc_settings.max_iter)
         s = self._mpc_settings

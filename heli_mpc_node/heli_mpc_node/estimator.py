@@ -2,17 +2,22 @@
 
 Model (paper, "Constrained MPC"): x' = A x + B u + w_p, z = M_p x + v with M_p = [I9, 0],
 discretised by exact ZOH at the controller's tick.  For offset-free tracking under model error
-the state is augmented with output-disturbance integrators (Muske & Badgwell 2002; Pannocchia &
-Rawlings 2003):  d(k+1) = d(k) + w_d,  z = M_p x + C_d d + v.
+the state is augmented with disturbance integrators d(k+1) = d(k) + w_d (Muske & Badgwell 2002;
+Pannocchia & Rawlings 2003):  x(k+1) = A x + B u + B_d d,  z = M_p x + C_d d + v.
 
-Which measured outputs get an integrator: an integrator on an output whose state is itself an
-integrator of the model (the heading psi: nothing in A depends on it) cannot be told apart from
-that state, making the augmented model undetectable.  So, as MATLAB's MPC Toolbox does by
-default, candidates are added one by one and kept only if the PBH test at z = 1,
-rank [[I - A, 0], [M_p, C_d]] = n + n_d, still holds.  Candidates: "auto" = all nine measured
-outputs (Euler angles first, then rates, then velocities), "euler" = the Euler angles only.
-With n_d = 8 of 9 outputs (all but psi) a steady-state filter has zero innovation at rest, so
-the estimated Euler angles equal the measured ones and the MPC tracks them without offset.
+Disturbance models (EstimatorSettings.disturbance):
+* "input" (default of the scenarios): state disturbances on the six rigid-body accelerations
+  u', v', w', p', q', r' -- constant force and moment errors, which is what a mass or inertia
+  error (paper examples 3 and 5) or an unmodelled aerodynamic effect produces; through the
+  model they also act on the heading.  With n_d = 6 < n_y = 9 a small steady offset can remain
+  in general (Pannocchia & Rawlings 2003); topping up with output integrators to n_d = 9 was
+  tried and rejected: the pair (u' disturbance, theta output integrator) is nearly unobservable
+  through the gravity coupling and the estimate drifted into large opposite components.
+* "auto": output disturbances on the measured outputs (MATLAB MPC Toolbox's default).
+* "euler": output disturbances on the Euler angles only.   * "none".
+Candidates are added one by one and kept only if the augmented model stays detectable, checked
+by the rank test at z = 1, rank [[I - A, -B_d], [M_p, C_d]] = n + n_d.  An output integrator on
+the heading is always dropped: nothing in A depends on psi, so it cannot be told apart from psi.
 
 Timing: :meth:`correct` with z_k gives x(k|k) (used by the MPC at tick k); :meth:`predict` with
 the applied u_k gives x(k+1|k).  kind="steady": fixed gain L = P C'(C P C' + R)^-1 from the
@@ -29,25 +34,44 @@ from heli_plant_node.states import MEASURED, N_MEASURED, N_STATES
 from .settings import ConfigError, EstimatorSettings
 
 _ORDER_AUTO = ("phi", "theta", "psi", "p", "q", "r", "u", "v", "w")
+#: state (input-like) disturbances: constant errors in the six rigid-body accelerations
+_ORDER_INPUT = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot")
+
+
+def _matrices(names: list[str] | tuple[str, ...], n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(B_d (n, nd), C_d (9, nd)): where each disturbance enters the state / the measurement."""
+    Bd = np.zeros((n, len(names)))
+    Cd = np.zeros((N_MEASURED, len(names)))
+    for j, nm in enumerate(names):
+        if nm.endswith("_dot"):
+            Bd[MEASURED.index(nm[:-4]), j] = 1.0
+        else:
+            Cd[MEASURED.index(nm), j] = 1.0
+    return Bd, Cd
 
 
 def choose_disturbances(Ad: np.ndarray, mode: str, tol: float = 1e-9) -> tuple[str, ...]:
-    """The measured outputs that get an output-disturbance integrator (see module docstring)."""
+    """The disturbance integrators of the augmented model (see module docstring).
+
+    Each candidate is kept only if the augmented model stays detectable at z = 1:
+    rank [[I - A, -B_d], [M_p, C_d]] = n + n_d (Pannocchia & Rawlings 2003).
+    """
     if mode == "none":
         return ()
-    candidates = _ORDER_AUTO if mode == "auto" else ("phi", "theta", "psi")
+    candidates = {"auto": _ORDER_AUTO, "euler": ("phi", "theta", "psi"),
+                  "input": _ORDER_INPUT}[mode]
     n = Ad.shape[0]
     C = np.zeros((N_MEASURED, n))
     C[:, :N_MEASURED] = np.eye(N_MEASURED)
     chosen: list[str] = []
     for name in candidates:
+        if len(chosen) == N_MEASURED:  # n_d <= n_y, or the rank test cannot hold
+            break
         trial = chosen + [name]
-        Cd = np.zeros((N_MEASURED, len(trial)))
-        for j, nm in enumerate(trial):
-            Cd[MEASURED.index(nm), j] = 1.0
-        M = np.block([[np.eye(n) - Ad, np.zeros((n, len(trial)))], [C, Cd]])
-        sv = np.linalg.svd(M, compute_uv=False)
-        if sv[-1] > tol * sv[0]:
+        Bd, Cd = _matrices(trial, n)
+        M = np.block([[np.eye(n) - Ad, -Bd], [C, Cd]])
+        sv = np.linalg.svd(M, compute_uv=False)  # min(n + 9, n + n_d) values
+        if len(sv) == n + len(trial) and sv[-1] > tol * sv[0]:
             chosen = trial
     return tuple(chosen)
 
@@ -62,13 +86,12 @@ class KalmanEstimator:
         self.settings = settings
         self.disturbances = choose_disturbances(Ad, settings.disturbance)
         nd = len(self.disturbances)
-        Cd = np.zeros((N_MEASURED, nd))
-        for j, nm in enumerate(self.disturbances):
-            Cd[MEASURED.index(nm), j] = 1.0
-        self.Cd = Cd
+        Bdist, Cd = _matrices(self.disturbances, n)
+        self.Cd, self.Bdist = Cd, Bdist
         ne = n + nd
         self.A = np.eye(ne)
         self.A[:n, :n] = Ad
+        self.A[:n, n:] = Bdist
         self.B = np.zeros((ne, m))
         self.B[:n] = Bd
         self.C = np.zeros((N_MEASURED, ne))
@@ -128,3 +151,7 @@ class KalmanEstimator:
     def output_disturbance_map(self, measured_index: list[int]) -> np.ndarray:
         """Rows of C_d for the given measured outputs: the offset D of predicted outputs."""
         return self.Cd[measured_index]
+
+    def state_disturbance_map(self) -> np.ndarray:
+        """B_d (41, n_d): where the disturbances enter the state equation (per tick)."""
+        return self.Bdist

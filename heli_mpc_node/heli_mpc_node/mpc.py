@@ -120,12 +120,15 @@ class CondensedMPC:
     """Eqs. 27-29 for one model and one MPCSettings: fixed QP data plus per-step vectors.
 
     ``disturbance_map`` D (6, nd) maps the estimator's output-disturbance state onto
-    [phi, theta, psi, p, q, r]; the augmented state passed to :meth:`vectors` is [x (41); d (nd)].
+    [phi, theta, psi, p, q, r], ``disturbance_state_map`` B_d (41, nd) the state disturbances
+    into the state equation x(k+1) = A x + B u + B_d d; the augmented state passed to
+    :meth:`vectors` is [x (41); d (nd)].
     """
 
     def __init__(self, model: object, settings: MPCSettings,
                  disturbance_map: np.ndarray | None = None,
-                 discrete: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+                 discrete: tuple[np.ndarray, np.ndarray] | None = None,
+                 disturbance_state_map: np.ndarray | None = None) -> None:
         check_model(model)
         s = settings
         self.settings = s
@@ -144,7 +147,15 @@ class CondensedMPC:
         C = np.zeros((N_OUTPUTS, N_STATES))
         C[np.arange(N_OUTPUTS), OUTPUT_STATE_INDEX] = 1.0
         Psi, Gamma, Theta = condense(Ad, Bd, C, Hp, Hu)
-        Psi = np.hstack([Psi, np.tile(D, (Hp, 1))])  # augmented state [x; d]
+        Pd = np.tile(D, (Hp, 1))  # output disturbances: a constant offset
+        if disturbance_state_map is not None and disturbance_state_map.shape[1]:
+            Bdist = np.asarray(disturbance_state_map, dtype=float)
+            if Bdist.shape != (N_STATES, self.nd):
+                raise ConfigError(f"disturbance_state_map: shape {Bdist.shape}, expected "
+                                  f"({N_STATES}, {self.nd})")
+            # state disturbances act like a constant input through B_d (Phi_i of B_d)
+            Pd = Pd + condense(Ad, Bdist, C, Hp, 1)[1]
+        Psi = np.hstack([Psi, Pd])  # augmented state [x; d]
         self.Psi, self.Gamma, self.Theta = Psi, Gamma, Theta
         soft = s.soft_outputs
         nu = Hu * m

@@ -30,7 +30,7 @@ import numpy as np
 EULER_NAMES: tuple[str, ...] = ("phi", "theta", "psi")
 RATE_NAMES: tuple[str, ...] = ("p", "q", "r")
 BACKENDS: tuple[str, ...] = ("daqp", "osqp")
-DISTURBANCE_MODELS: tuple[str, ...] = ("auto", "euler", "none")
+DISTURBANCE_MODELS: tuple[str, ...] = ("auto", "euler", "input", "none")
 ESTIMATOR_KINDS: tuple[str, ...] = ("steady", "time_varying")
 
 
@@ -139,17 +139,19 @@ class EstimatorSettings:
 
     process_std: per-tick standard deviation of the discrete process noise (scalar or 41 values),
     measurement_std: of the 9 measurement noises, disturbance_std: per-tick random-walk standard
-    deviation of each output-disturbance integrator.  All must be positive (the filter design
-    needs a positive-definite noise model).  disturbance: "auto" = integrators on every measured
-    output that keeps the augmented model detectable (MATLAB MPC Toolbox's default), "euler" =
-    only on the Euler angles (same detectability test), "none" = no offset-free action.
+    deviation of each disturbance integrator.  All must be positive (the filter design needs a
+    positive-definite noise model).  disturbance: "input" = constant errors in the six
+    rigid-body accelerations (force/moment model error), "auto" = output integrators on every
+    measured output that keeps the augmented model detectable (MATLAB MPC Toolbox's default),
+    "euler" = output integrators on the Euler angles, "none" = no offset-free action (see
+    estimator.py).
     kind: "steady" (fixed gain from the discrete Riccati equation) or "time_varying".
     """
 
     process_std: tuple[float, ...] = (1e-4,)
     measurement_std: tuple[float, ...] = (1e-3,)
     disturbance_std: float = 1e-4
-    disturbance: str = "auto"
+    disturbance: str = "input"
     kind: str = "steady"
 
     def __post_init__(self) -> None:

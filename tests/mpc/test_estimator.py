@@ -17,6 +17,8 @@ def test_heading_integrator_gets_no_disturbance(standin) -> None:
     assert "psi" not in chosen and len(chosen) == 8
     assert choose_disturbances(Ad, "euler") == ("phi", "theta")
     assert choose_disturbances(Ad, "none") == ()
+    assert choose_disturbances(Ad, "input") == ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot",
+                                                 "r_dot")
 
 
 def test_estimate_converges_to_true_state(standin) -> None:
@@ -64,9 +66,32 @@ def _steady_error(model, plant_model, disturbance: str) -> float:
     return float(np.abs(h.plant.deviation[6:8]).max())
 
 
-def test_output_disturbance_integrators_remove_offset(standin) -> None:
-    """With an unmodelled constant input bias, integrators remove the phi/theta offset."""
-    with_int = _steady_error(standin, standin, "auto")
-    without = _steady_error(standin, standin, "none")
-    assert with_int < 5e-4
-    assert without > 5e-3
+def test_output_integrators_remove_offset(standin) -> None:
+    """With an unmodelled constant input bias, output integrators remove the phi/theta offset."""
+    assert _steady_error(standin, standin, "auto") < 5e-4
+    assert _steady_error(standin, standin, "none") > 5e-3
+
+
+def test_input_disturbances_reduce_offset(standin) -> None:
+    """Six acceleration disturbances (n_d < n_y) cut the offset at least 10x (not to zero)."""
+    assert _steady_error(standin, standin, "input") < 0.1 * _steady_error(standin, standin,
+                                                                               "none")
+
+
+def test_state_disturbance_prediction(standin) -> None:
+    """The MPC's prediction with a state disturbance d equals simulating x+ = A x + B u + B_d d."""
+    from heli_mpc_node.mpc import OUTPUT_STATE_INDEX, CondensedMPC
+
+    Ad, Bd, _ = discretize(standin)
+    est = KalmanEstimator(Ad, Bd, EstimatorSettings(disturbance="input"))
+    mpc = CondensedMPC(standin, MPCSettings(Hp=8), est.output_disturbance_map([6, 7, 8, 3, 4, 5]),
+                       (Ad, Bd), est.state_disturbance_map())
+    rng = np.random.default_rng(3)
+    xe = rng.standard_normal(41 + 6) * 1e-3
+    u = rng.standard_normal(4) * 1e-3
+    x, ys = xe[:41].copy(), []
+    for _ in range(8):
+        x = Ad @ x + Bd @ u + est.Bdist @ xe[41:]
+        ys.append(x[list(OUTPUT_STATE_INDEX)])
+    np.testing.assert_allclose(mpc.free_response(xe, u), np.concatenate(ys), rtol=1e-10,
+                               atol=1e-15)

@@ -202,3 +202,44 @@ def validate(config: str | HelicopterParams, out_dir: str | Path) -> dict:
 
 def trims_at(params: HelicopterParams, speeds_kt) -> list[TrimResult]:
     return [trim(params, "hover" if v == 0 else f"level:{v}kt") for v in speeds_kt]
+
+
+def floquet_exponents(
+    params: HelicopterParams, trim_result: TrimResult, steps_per_rev: int = 24, eps: float = 1e-6
+) -> np.ndarray:
+    """Floquet exponents (rad/s) of the periodic model about the averaged trim.
+
+    The monodromy matrix over one revolution (the period of eq. 9 with a differential
+    coordinate) is built by forward differences of the periodic model integrated with RK4
+    (``steps_per_rev`` steps) from x_trim + eps*s_j e_j (s_j: nondimensional scaling), minus the
+    unperturbed run.  Exponents log(mu)/T have imaginary parts only modulo Omega; their real
+    parts (damping) are compared with the constant-coefficient eigenvalues (Gaonkar-Peters).
+    """
+    from . import model
+
+    s = nondimensional_scale(params.omega, params.radius)
+    T = 2.0 * np.pi / params.omega
+    h = T / steps_per_rev
+    dpsi = params.omega * h
+    u = trim_result.u_trim
+    lam = float(trim_result.inflow["lambda0"])
+    n = trim_result.x_trim.size
+    X = np.tile(trim_result.x_trim, (n + 1, 1))
+    X[1:] += np.diag(eps / s)
+
+    def f(x, psi):
+        return model.evaluate(params, x, u, np.array([psi]), False, lambda_guess=lam).xdot[0]
+
+    for j in range(n + 1):
+        x, psi = X[j], 0.0
+        for _ in range(steps_per_rev):
+            k1 = f(x, psi)
+            k2 = f(x + 0.5 * h * k1, psi + 0.5 * dpsi)
+            k3 = f(x + 0.5 * h * k2, psi + 0.5 * dpsi)
+            k4 = f(x + h * k3, psi + dpsi)
+            x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            psi += dpsi
+        X[j] = x
+    phi = (X[1:] - X[0]).T * (s / eps)[None, :]  # d x(T) / d x(0), columns per state
+    mu = np.linalg.eigvals(phi)
+    return np.log(mu.astype(complex)) / T

@@ -83,3 +83,18 @@ def test_lighter_aircraft_retrims_from_the_same_physics(params):
     assert b.residual <= 1e-10
     assert b.u_trim[0] < a.u_trim[0] - 0.005  # less collective for 10 % less weight
     assert b.inflow["thrust"] == pytest.approx(0.9 * a.inflow["thrust"], rel=0.02)
+
+
+def test_linear_model_one_call_with_mass_scale():
+    """linear_model(config, condition, mass_scale): -10 % mass and inertias re-trim and
+    re-linearise from the same physics (paper examples 3 and 5)."""
+    from heli_plant_node.linearize import linear_model
+
+    a = linear_model("paper", "hover")
+    b = linear_model("paper", "hover", mass_scale=0.9)
+    assert a.condition == "hover" and a.meta["config"] == "paper"
+    assert b.meta["config"] == "paper*0.9"
+    assert b.u_trim[0] < a.u_trim[0]
+    # heave control power Z_theta0 / M grows roughly as 1 / M
+    assert abs(b.B[2, 0]) > 1.05 * abs(a.B[2, 0])
+    assert np.isfinite(b.A).all() and b.meta["step_halving_error"] < 1e-4

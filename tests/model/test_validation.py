@@ -180,3 +180,21 @@ def test_padfield_configuration_against_padfields_column():
     # 0.01 1/s of the axis in ours
     for m in res["level_80kt"]["vs_padfield"]:
         assert m["ours"][0] < 0.01
+
+
+@pytest.mark.slow
+def test_floquet_exponents_at_80kt_match_the_constant_coefficient_model(params):
+    """model_data.md: check the averaged (Gaonkar-Peters) model against Floquet at 80 kt.
+
+    Real parts (damping) of the Floquet exponents of the periodic model agree with the
+    eigenvalues of the averaged linearisation for the flight modes and the flap, lag and slower
+    bending modes (the fastest bending mode, -2.75/rev, needs a finer monodromy integration).
+    """
+    from heli_plant_node.linearize import linearize
+    from heli_plant_node.validation import floquet_exponents
+
+    r = trim.trim(params, "level:80kt")
+    fl = np.sort(floquet_exponents(params, r, steps_per_rev=48).real) / params.omega
+    ev = np.sort(np.linalg.eigvals(linearize(params, r, check=False).A).real) / params.omega
+    slow = ev > -1.5
+    np.testing.assert_allclose(fl[slow], ev[slow], atol=0.03)

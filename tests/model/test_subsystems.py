@@ -162,3 +162,42 @@ def test_bending_springs_deflect_outward_under_lift(params, hover):
     )
     t2 = trim.solve_trim(stiff, "hover", hover.extra["unknowns"])[0].x_trim
     assert 0 < t2[9 + 24] - t2[9] < b3 - b0
+
+
+def _momentum_earth(params, x, psi):
+    """Total linear momentum (fuselage + blade strips) in earth axes."""
+    from heli_plant_node.rigid_body import body_to_earth
+
+    geo = geometry(params)
+    mp = model.mass_properties(params)
+    T, T1, _, psi_i = mbc_matrices(np.array([psi]), geo)
+    q_mb, qd_mb = model._unpack_rotor(x)
+    q, qd = to_blades(q_mb, qd_mb, params.omega, T, T1)
+    kin = kinematics(params, geo, x[0:3], x[3:6], q, qd, psi_i)
+    p_body = mp.fuselage_mass * (x[0:3] + np.cross(x[3:6], mp.fuselage_cg))
+    p_body = p_body + np.einsum("p,kbpi->i", geo.dm, kin.v)
+    return body_to_earth(*x[6:9]) @ p_body
+
+
+def test_free_aircraft_in_vacuum_conserves_linear_momentum(params):
+    """No air, no gravity, no tail thrust: blades, hinges, springs and the engine torque are
+    internal, so the total momentum must stay constant while everything moves (a check of the
+    coupled mass matrix, the Coriolis terms and the fuselage cg offset)."""
+    from heli_plant_node.simulate import NonlinearPlant
+
+    vac = params.replace(air_density=1e-12, gravity=1e-12)
+    x0 = np.zeros(41)
+    x0[[0, 2, 3, 4, 5]] = [2.0, -1.0, 0.3, -0.2, 0.1]  # u, w, p, q, r
+    x0[9 + 2 * 1] = 0.03  # beta_c
+    x0[9 + 8 + 1] = 0.5  # zeta_0 rate
+    x0[9 + 16 + 2 * 2] = 0.02  # beta2_s
+    res = trim.TrimResult(
+        trim.FlightCondition("hover"), x0, np.zeros(4), {"lambda0": 0.0}, 0.0, 0
+    )
+    plant = NonlinearPlant(vac, res, substeps=8)
+    p0 = _momentum_earth(vac, plant.state, plant.azimuth)
+    for _ in range(20):
+        plant.step(np.zeros(4))
+    p1 = _momentum_earth(vac, plant.state, plant.azimuth)
+    assert np.abs(plant.deviation[3:6]).max() > 0.01  # the aircraft really tumbles
+    np.testing.assert_allclose(p1, p0, atol=1e-6 * np.linalg.norm(p0) + 1e-6)

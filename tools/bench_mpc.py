@@ -32,8 +32,12 @@ class CvxpyMPC:
 
     def __init__(self, controller, solver: str | None = None) -> None:
         import cvxpy as cp
+        from heli_mpc_node.estimator import KalmanEstimator
 
         self.c = controller
+        self.est = KalmanEstimator(controller.Ad, controller.Bd, controller.estimator_settings)
+        self.u_prev = controller.u_trim.copy()
+        self.tick = 0
         mpc = controller.mpc
         s = mpc.settings
         self.x = cp.Parameter(mpc.Psi.shape[1])
@@ -68,17 +72,20 @@ class CvxpyMPC:
         self.problem.solve(solver=solver)  # compile once (DPP)
 
     def step(self, z: np.ndarray, r: np.ndarray) -> np.ndarray:
-        c = self.c
+        """Same estimator (correct, MPC, predict), same limits, the QP through cvxpy."""
+        c, est = self.c, self.est
         r = np.minimum(np.maximum(r, c._y_lo[:3]), c._y_hi[:3])
-        du_prev = c.u_prev - c.u_trim
-        xe = c.estimator.correct(z - c.trim_measurement(c.tick))
+        du_prev = self.u_prev - c.u_trim
+        xe = est.correct(z - c.trim_measurement(self.tick))
         self.x.value, self.u.value, self.r.value = xe, du_prev, r
         self.problem.solve(solver=self.solver, warm_start=True)
         if self.dU.value is None:
-            u = np.clip(c.u_prev, c._u_min, c._u_max)
+            u = np.clip(self.u_prev, c._u_min, c._u_max)
         else:
-            u = np.clip(c.u_prev + self.dU.value[:4], c._u_min, c._u_max)
-        c._finish(u)
+            u = np.clip(self.u_prev + self.dU.value[:4], c._u_min, c._u_max)
+        est.predict(u - c.u_trim)
+        self.u_prev = u
+        self.tick += 1
         return u
 
 

@@ -49,12 +49,15 @@ def _nodes(params: HelicopterParams) -> tuple[np.ndarray, ...]:
 def fuselage_loads(
     params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, lambda0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Force and moment about the cg (body axes) of the fuselage; lambda0 (K,) -> (K, 3) each."""
+    """Force and moment about the cg (body axes) of the fuselage; lambda0 (K,) -> (K, 3) each.
+
+    vel, omega: (3,) shared, or per case (K, 3)."""
     r_as, ds, rf, rf_drf = _nodes(params)
     rho = params.air_density
     lam = np.atleast_1d(np.asarray(lambda0, dtype=float))
-    kin = vel[None, :] + cross(omega[None, :], r_as)  # (n, 3)
-    air = -kin[None, :, :] + np.zeros((lam.size, 1, 3))
+    vel, omega = np.asarray(vel, dtype=float), np.asarray(omega, dtype=float)
+    kin = vel[..., None, :] + cross(omega[..., None, :], r_as)  # (n, 3) or (K, n, 3)
+    air = -np.broadcast_to(kin, (lam.size,) + r_as.shape).copy()
     air[:, :, 2] += params.fuselage_downwash_factor * lam[:, None]
     v1 = air[:, :, 0]
     v_perp = air.copy()

@@ -20,8 +20,8 @@ from .params import HelicopterParams
 
 
 def wake_skew(params: HelicopterParams, vel_shaft: np.ndarray, lambda0: np.ndarray) -> tuple:
-    """(chi, lambda_c) for lambda0 (K,), eq. 10."""
-    u, w = vel_shaft[0], vel_shaft[2]
+    """(chi, lambda_c) for lambda0 (K,), eq. 10; vel_shaft (3,) or per case (K, 3)."""
+    u, w = vel_shaft[..., 0], vel_shaft[..., 2]
     chi = np.arctan2(u, params.wake_skew_w_sign * w + lambda0)
     return chi, params.wake_skew_gain * lambda0 * np.tan(0.5 * chi)
 

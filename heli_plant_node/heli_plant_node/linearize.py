@@ -24,25 +24,19 @@ EPS = 1e-5
 def _jac(
     params: HelicopterParams, x0, u0, eps: float, lam_fixed: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
+    """Central differences, all perturbed states evaluated as one batch (model.averaged_batch)."""
     s = nondimensional_scale(params.omega, params.radius)
-    az = model.azimuths(params)
-
-    def f(x, u):
-        return model.evaluate(params, x, u, az, True, lambda_fixed=lam_fixed).xdot
-
     hx = eps / s
-    A = np.empty((N_STATES, N_STATES))
-    B = np.empty((N_STATES, N_INPUTS))
-    for j in range(N_STATES):
-        xp, xm = x0.copy(), x0.copy()
-        xp[j] += hx[j]
-        xm[j] -= hx[j]
-        A[:, j] = (f(xp, u0) - f(xm, u0)) / (2 * hx[j])
-    for j in range(N_INPUTS):
-        up, um = u0.copy(), u0.copy()
-        up[j] += eps
-        um[j] -= eps
-        B[:, j] = (f(x0, up) - f(x0, um)) / (2 * eps)
+    n, m = N_STATES, N_INPUTS
+    X = np.tile(x0, (2 * n + 2 * m, 1))
+    U = np.tile(u0, (2 * n + 2 * m, 1))
+    X[np.arange(n), np.arange(n)] += hx
+    X[n + np.arange(n), np.arange(n)] -= hx
+    U[2 * n + np.arange(m), np.arange(m)] += eps
+    U[2 * n + m + np.arange(m), np.arange(m)] -= eps
+    F = model.averaged_batch(params, X, U, lambda_fixed=lam_fixed)
+    A = ((F[:n] - F[n : 2 * n]) / (2 * hx)[:, None]).T
+    B = ((F[2 * n : 2 * n + m] - F[2 * n + m :]) / (2 * eps)).T
     return A, B
 
 

@@ -98,7 +98,8 @@ class Evaluation:
 
 
 def _unpack_rotor(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    rot = x[9:N_STATES].reshape(N_DOF, 4, 2)  # dof, mbc component, (value, rate)
+    """Multiblade positions and rates (..., dof, comp) from state(s) (..., 41)."""
+    rot = x[..., 9:N_STATES].reshape(x.shape[:-1] + (N_DOF, 4, 2))
     return rot[..., 0], rot[..., 1]
 
 
@@ -109,146 +110,109 @@ def evaluate(
     psi: np.ndarray,
     average: bool,
     lambda_guess: float | None = None,
-    lambda_fixed: float | None = None,
+    lambda_fixed: float | np.ndarray | None = None,
 ) -> Evaluation:
     """The model at azimuths psi (K,); average=True gives the constant-coefficient model.
 
-    lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen inflow" study only;
-    lambda_c still follows eq. 10 with the held lambda_0).
+    x (41,) and u (4,), or batches x (B, 41) and u (B, 4): the cases (state b, azimuth k) are
+    evaluated together (used by trim and linearisation); xdot is then (B, 41) averaged or
+    (B, K, 41) periodic.  lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen
+    inflow" study only; lambda_c still follows eq. 10 with the held lambda_0).
     """
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
+    single = x.ndim == 1
+    X = np.atleast_2d(x)
+    U = np.broadcast_to(u, (X.shape[0], u.shape[-1]))
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
-    K = psi.size
+    K, B = psi.size, X.shape[0]
+    N = B * K
     geo = geometry(params)
-    mp = mass_properties(params)
     Om = params.omega
-    vel, w_b = x[0:3], x[3:6]
-    q_mb, qd_mb = _unpack_rotor(x)
-    T, T1, T2, psi_i = mbc_matrices(psi, geo)
+    Xn = np.repeat(X, K, axis=0)  # cases n = b K + k
+    Un = np.repeat(U, K, axis=0)
+    psin = np.tile(psi, B)
+    vel, w_b = Xn[:, 0:3], Xn[:, 3:6]
+    q_mb, qd_mb = _unpack_rotor(Xn)
+    T, T1, T2, psi_i = mbc_matrices(psin, geo)
     q, qd = to_blades(q_mb, qd_mb, Om, T, T1)
     kin = kinematics(params, geo, vel, w_b, q, qd, psi_i)
-    ctx = AeroContext(params, geo, kin, u)
+    ctx = AeroContext(params, geo, kin, Un)
 
-    # ---- inflow: inner Newton on lambda_0 (eqs. 10-11)
-    vel_s = geo.c_bs.T @ vel
+    # ---- inflow: inner secant solve on lambda_0 (eqs. 10-11), one per state when averaged
+    vel_s = X[:, 0:3] @ geo.c_bs  # shaft axes, per state (B, 3)
+    vel_sn = Xn[:, 0:3] @ geo.c_bs
     rho_a2 = 2.0 * params.air_density * params.disc_area
-    n_lam = 1 if average else K
+    v_lam = vel_s if average else vel_sn  # one lambda_0 per state (averaged) or per case
 
     def residual(lam: np.ndarray, full: bool = False) -> tuple[np.ndarray, object]:
-        lam_k = np.broadcast_to(lam, (K,)) if average else lam
-        chi, lamc = inflow_mod.wake_skew(params, vel_s, lam_k)
-        aero = ctx.loads(lam_k, lamc) if full else None
-        t_k = aero.thrust if full else ctx.thrust(lam_k, lamc)
-        t = t_k.mean(keepdims=True) if average else t_k
-        res = t / rho_a2 - lam * np.sqrt(vel_s[0] ** 2 + vel_s[1] ** 2 + (lam - vel_s[2]) ** 2)
+        lam_n = np.repeat(lam, K) if average else lam
+        chi, lamc = inflow_mod.wake_skew(params, vel_sn, lam_n)
+        aero = ctx.loads(lam_n, lamc) if full else None
+        t_n = aero.thrust if full else ctx.thrust(lam_n, lamc)
+        t = t_n.reshape(B, K).mean(axis=1) if average else t_n
+        res = t / rho_a2 - lam * np.sqrt(
+            v_lam[:, 0] ** 2 + v_lam[:, 1] ** 2 + (lam - v_lam[:, 2]) ** 2
+        )
         return res, (aero, chi, lamc, t)
 
-    if lambda_guess is None:
-        lam = np.full(
-            n_lam, inflow_mod.momentum_lambda0(params, vel_s, params.mass * params.gravity)
-        )
-    else:
-        lam = np.full(n_lam, float(lambda_guess))
-    if lambda_fixed is not None:
-        lam = np.full(n_lam, float(lambda_fixed))
-        res, (aero, chi, lamc, thrust) = residual(lam, full=True)
-        return _assemble(
-            params,
-            geo,
-            mp,
-            x,
-            u,
-            K,
-            q,
-            qd,
-            q_mb,
-            qd_mb,
-            T,
-            T1,
-            T2,
-            kin,
-            aero,
-            lam,
-            lamc,
-            chi,
-            thrust,
-            0,
-            average,
-        )
-    # secant iteration (the residual is smooth and nearly quadratic in lambda_0)
-    lam_prev = lam * (1.0 + 1e-3) + 1e-3
-    res_prev, _ = residual(lam_prev)
+    n_lam = B if average else N
     it = 0
-    for it in range(1, 60):  # noqa: B007 (it is reported)
-        res, _ = residual(lam)
-        denom = res - res_prev
-        safe = np.where(denom == 0.0, 1.0, denom)
-        step = np.where(denom == 0.0, 0.0, res * (lam - lam_prev) / safe)
-        lam_prev, res_prev = lam, res
-        lam = lam - np.clip(step, -0.5 * (np.abs(lam) + 1.0), 0.5 * (np.abs(lam) + 1.0))
-        if np.all(np.abs(step) < 1e-12 * (1.0 + np.abs(lam))):
-            break
+    if lambda_fixed is not None:
+        lam = np.broadcast_to(np.asarray(lambda_fixed, dtype=float), (n_lam,)).copy()
     else:
-        raise ModelError(
-            f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
-        )
-    res, (aero, chi, lamc, thrust) = residual(lam, full=True)
-    return _assemble(
-        params,
-        geo,
-        mp,
-        x,
-        u,
-        K,
-        q,
-        qd,
-        q_mb,
-        qd_mb,
-        T,
-        T1,
-        T2,
-        kin,
-        aero,
-        lam,
-        lamc,
-        chi,
-        thrust,
-        it,
-        average,
+        if lambda_guess is None:
+            g0 = inflow_mod.momentum_lambda0(params, vel_s[0], params.mass * params.gravity)
+        else:
+            g0 = float(lambda_guess)
+        lam = np.full(n_lam, g0)
+        lam_prev = lam * (1.0 + 1e-3) + 1e-3
+        res_prev, _ = residual(lam_prev)
+        active = np.ones(n_lam, dtype=bool)
+        for it in range(1, 60):  # noqa: B007 (it is reported)
+            res, _ = residual(lam)
+            denom = res - res_prev
+            ok = active & (denom != 0.0)
+            step = np.zeros(n_lam)
+            step[ok] = res[ok] * (lam[ok] - lam_prev[ok]) / denom[ok]
+            lim = 0.5 * (np.abs(lam) + 1.0)
+            lam_prev, res_prev = lam, res
+            lam = lam - np.clip(step, -lim, lim)
+            active &= ~(np.abs(step) < 1e-12 * (1.0 + np.abs(lam)))
+            if not active.any():
+                break
+        else:
+            raise ModelError(
+                f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
+            )
+    _, (aero, chi, lamc, thrust) = residual(lam, full=True)
+    lam_n = np.repeat(lam, K) if average else lam
+    xdot, rotor_force, rotor_moment = _assemble(
+        params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n
+    )
+    if average:
+        xdot = xdot.reshape(B, K, N_STATES).mean(axis=1)
+        chi, lamc = chi.reshape(B, K)[:, 0], lamc.reshape(B, K)[:, 0]
+    else:
+        xdot = xdot.reshape(B, K, N_STATES)
+    if single:
+        xdot = xdot[0]
+    return Evaluation(
+        xdot, lam, np.atleast_1d(lamc), np.atleast_1d(chi), thrust, it, rotor_force, rotor_moment
     )
 
 
 def _assemble(
-    params,
-    geo,
-    mp,
-    x,
-    u,
-    K,
-    q,
-    qd,
-    q_mb,
-    qd_mb,
-    T,
-    T1,
-    T2,
-    kin,
-    aero,
-    lam,
-    lamc,
-    chi,
-    thrust,
-    it,
-    average,
-) -> Evaluation:
-    """Mass matrix, right-hand side and solve (module docstring)."""
+    params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mass matrix, right-hand side and solve for the N cases (module docstring)."""
+    mp = mass_properties(params)
     Om = params.omega
-    vel, w_b = x[0:3], x[3:6]
-    phi, theta = x[6], x[7]
+    vel, w_b = Xn[:, 0:3], Xn[:, 3:6]
+    phi, theta = Xn[:, 6], Xn[:, 7]
 
-    # ---- mass matrix and right-hand side (22 x 22 per azimuth)
-    G = np.zeros((K, N_BLADES, 9, 3, N_Z))
+    # ---- mass matrix and right-hand side (22 x 22 per case)
+    G = np.zeros((N, N_BLADES, 9, 3, N_Z))
     G[..., 0:3] = np.eye(3)
     G[..., 3:6] = -skew(kin.r)
     gq = np.einsum("kbij,kbpjl->kbpil", kin.E, kin.J)
@@ -257,18 +221,14 @@ def _assemble(
     dm = geo.dm[None, None, :, None]
     f_aero = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot)
     f_pt = f_aero - dm * kin.a_rest
-    Gf = G.reshape(K, -1, N_Z)
+    Gf = G.reshape(N, -1, N_Z)
     Gs = Gf * np.repeat(np.tile(np.sqrt(geo.dm), N_BLADES), 3)[None, :, None]
     M = np.swapaxes(Gs, 1, 2) @ Gs  # sum_P dm G_P^T G_P
-    F = (np.swapaxes(Gf, 1, 2) @ f_pt.reshape(K, -1, 1))[..., 0]
+    F = (np.swapaxes(Gf, 1, 2) @ f_pt.reshape(N, -1, 1))[..., 0]
 
     # blade springs and dampers (generalised forces on the individual blade rows)
-    k_b, k_z, k1, k2 = (
-        params.flap_spring,
-        params.lag_spring,
-        params.bend_spring_1,
-        params.bend_spring_2,
-    )
+    k_b, k_z = params.flap_spring, params.lag_spring
+    k1, k2 = params.bend_spring_1, params.bend_spring_2
     c_z, c1, c2 = params.lag_damper, params.bend_damper_1, params.bend_damper_2
     d1, d2 = q[..., 2] - q[..., 0], q[..., 3] - q[..., 2]
     d1d, d2d = qd[..., 2] - qd[..., 0], qd[..., 3] - qd[..., 2]
@@ -276,7 +236,7 @@ def _assemble(
     q_spring = np.stack(
         [-k_b * q[..., 0] + m1, -k_z * q[..., 1] - c_z * qd[..., 1], -m1 + m2, -m2], -1
     )
-    F[:, 6:] += q_spring.reshape(K, -1)
+    F[:, 6:] += q_spring.reshape(N, -1)
 
     # fuselage rigid body at c, gravity, fuselage aero, tail
     c = mp.fuselage_cg
@@ -286,44 +246,57 @@ def _assemble(
     M[:, :6, :6] += mp.fuselage_mass * Gc.T @ Gc
     M[:, 3:6, 3:6] += mp.fuselage_inertia
     a_c = cross(w_b, vel) + cross(w_b, cross(w_b, c))
-    F[:, :6] -= mp.fuselage_mass * Gc.T @ a_c
-    F[:, 3:6] -= cross(w_b, mp.fuselage_inertia @ w_b)
+    F[:, :6] -= mp.fuselage_mass * a_c @ Gc
+    F[:, 3:6] -= cross(w_b, w_b @ mp.fuselage_inertia.T)
     F[:, 0:3] += params.mass * gravity_body(phi, theta, params.gravity)
-    lam_k = np.broadcast_to(lam, (K,))
-    f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_k)
+    f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_n)
     F[:, 0:3] += f_fus
     F[:, 3:6] += m_fus
-    f_t, m_t = tail_loads(params, vel, w_b, u[3])
+    f_t, m_t = tail_loads(params, vel, w_b, Un[:, 3])
     F[:, 0:3] += f_t
     F[:, 3:6] += m_t
 
-    acc = np.linalg.solve(M, F[..., None])[..., 0]  # (K, 22)
-    qdd = acc[:, 6:].reshape(K, N_BLADES, N_DOF)
+    acc = np.linalg.solve(M, F[..., None])[..., 0]  # (N, 22)
+    qdd = acc[:, 6:].reshape(N, N_BLADES, N_DOF)
     rhs = (
         qdd
-        - 2.0 * Om * np.einsum("kbc,jc->kbj", T1, qd_mb)
-        - Om**2 * np.einsum("kbc,jc->kbj", T2, q_mb)
+        - 2.0 * Om * np.einsum("kbc,kjc->kbj", T1, qd_mb)
+        - Om**2 * np.einsum("kbc,kjc->kbj", T2, q_mb)
     )
-    qdd_mb = np.einsum("kcb,kbj->kjc", mbc_inverse(T), rhs)  # (K, dof, comp)
+    qdd_mb = np.einsum("kcb,kbj->kjc", mbc_inverse(T), rhs)  # (N, dof, comp)
 
-    xdot = np.empty((K, N_STATES))
+    xdot = np.empty((N, N_STATES))
     xdot[:, 0:6] = acc[:, 0:6]
-    xdot[:, 6:9] = euler_rates(phi, theta, *w_b)
-    rot = xdot[:, 9:].reshape(K, N_DOF, 4, 2)
+    xdot[:, 6:9] = euler_rates(phi, theta, w_b[:, 0], w_b[:, 1], w_b[:, 2])
+    rot = xdot[:, 9:].reshape(N, N_DOF, 4, 2)
     rot[..., 0] = qd_mb
     rot[..., 1] = qdd_mb
-    if average:
-        xdot = xdot.mean(axis=0)
     rotor_force = f_aero.sum(axis=(1, 2))
     rotor_moment = cross(kin.r, f_aero).sum(axis=(1, 2))
-    return Evaluation(
-        xdot, lam, np.atleast_1d(lamc), np.atleast_1d(chi), thrust, it, rotor_force, rotor_moment
-    )
+    return xdot, rotor_force, rotor_moment
 
 
 def azimuths(params: HelicopterParams) -> np.ndarray:
     """The n_azimuth equally spaced azimuths of the constant-coefficient mean."""
     return 2.0 * np.pi * np.arange(params.n_azimuth) / params.n_azimuth
+
+
+def averaged_batch(
+    params: HelicopterParams,
+    X: np.ndarray,
+    U: np.ndarray,
+    lambda_fixed: float | None = None,
+    chunk: int = 16,
+) -> np.ndarray:
+    """Constant-coefficient dx/dt for many states at once, (B, 41) -> (B, 41)."""
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    U = np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], 4))
+    az = azimuths(params)
+    out = np.empty_like(X)
+    for i in range(0, X.shape[0], chunk):
+        sl = slice(i, i + chunk)
+        out[sl] = evaluate(params, X[sl], U[sl], az, True, lambda_fixed=lambda_fixed).xdot
+    return out
 
 
 def derivatives(params: HelicopterParams, x: np.ndarray, u: np.ndarray, psi: float) -> np.ndarray:

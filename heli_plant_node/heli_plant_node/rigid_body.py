@@ -37,12 +37,14 @@ def euler_rates(phi: float, theta: float, p: float, q: float, r: float) -> np.nd
     """(phi', theta', psi') from body rates (Padfield eq. 3.44)."""
     sp, cp = np.sin(phi), np.cos(phi)
     ct, tt = np.cos(theta), np.tan(theta)
-    return np.array([p + (q * sp + r * cp) * tt, q * cp - r * sp, (q * sp + r * cp) / ct])
+    return np.stack([p + (q * sp + r * cp) * tt, q * cp - r * sp, (q * sp + r * cp) / ct], -1)
 
 
 def gravity_body(phi: float, theta: float, g: float) -> np.ndarray:
     """Gravity acceleration in body axes."""
-    return g * np.array([-np.sin(theta), np.sin(phi) * np.cos(theta), np.cos(phi) * np.cos(theta)])
+    return g * np.stack(
+        [-np.sin(theta), np.sin(phi) * np.cos(theta), np.cos(phi) * np.cos(theta)], -1
+    )
 
 
 def body_to_earth(phi: float, theta: float, psi: float) -> np.ndarray:

@@ -124,9 +124,11 @@ def mbc_inverse(T: np.ndarray) -> np.ndarray:
 
 
 def to_blades(q_mb: np.ndarray, qd_mb: np.ndarray, omega: float, T, T1):
-    """Individual blade coordinates and rates (K, 4 blades, 4 dof) from multiblade (4 dof, 4)."""
-    q = np.einsum("kbc,jc->kbj", T, q_mb)
-    qd = np.einsum("kbc,jc->kbj", T, qd_mb) + omega * np.einsum("kbc,jc->kbj", T1, q_mb)
+    """Individual blade coordinates and rates (K, 4 blades, 4 dof) from multiblade (4 dof, 4)
+    (or per case: (K, 4 dof, 4))."""
+    sig = "kbc,jc->kbj" if q_mb.ndim == 2 else "kbc,kjc->kbj"
+    q = np.einsum(sig, T, q_mb)
+    qd = np.einsum(sig, T, qd_mb) + omega * np.einsum(sig, T1, q_mb)
     return q, qd
 
 
@@ -155,7 +157,9 @@ def kinematics(
     qd: np.ndarray,
     psi_i: np.ndarray,
 ) -> BladeKinematics:
-    """Positions, velocities, rest accelerations and Jacobians of all span points."""
+    """Positions, velocities, rest accelerations and Jacobians of all span points.
+
+    vel, omega_b: (3,) or per case (K, 3)."""
     Om = params.omega
     b = q[..., SEGMENT_DOF]  # (K,4,3)
     bd = qd[..., SEGMENT_DOF][..., None]
@@ -205,7 +209,10 @@ def kinematics(
     R = np.einsum("kbij,kbpnj->kbpni", E, P)
     r = geo.r_hub + R[..., 0, :]
     r_rel_d = R[..., 1, :]
-    w = omega_b
+    w = np.asarray(omega_b, dtype=float)
+    vel = np.asarray(vel, dtype=float)
+    if w.ndim == 2:  # per case
+        w, vel = w[:, None, None, :], vel[:, None, None, :]
     wr = cross(w, r)
     v = vel + wr + r_rel_d
     a_rest = cross(w, vel) + cross(w, wr) + 2.0 * cross(w, r_rel_d) + R[..., 2, :]
@@ -224,8 +231,10 @@ class BladeAero:
 
 
 def pitch(params: HelicopterParams, geo: RotorGeometry, u: np.ndarray, psi_i: np.ndarray):
-    """Blade pitch at every point (eq. 6), (K,4,9)."""
-    cyc = u[0] + u[1] * np.cos(psi_i) + u[2] * np.sin(psi_i)
+    """Blade pitch at every point (eq. 6), (K,4,9); u (4,) or per case (K, 4)."""
+    u = np.asarray(u, dtype=float)
+    u0, uc, us = (u[0], u[1], u[2]) if u.ndim == 1 else (u[:, 0:1], u[:, 1:2], u[:, 2:3])
+    cyc = u0 + uc * np.cos(psi_i) + us * np.sin(psi_i)
     return cyc[..., None] + params.twist * geo.arclen / params.radius
 
 

@@ -24,34 +24,34 @@ def tail_rotor_position(params: HelicopterParams) -> np.ndarray:
 
 
 def tail_loads(
-    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t: float
+    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Force and moment about the cg of tail rotor, its hub drag and the empennage."""
+    """Force and moment about the cg of tail rotor, its hub drag and the empennage.
+
+    vel, omega: (3,) or per case (K, 3); theta_t scalar or (K,)."""
     rho = params.air_density
+    vel, omega = np.asarray(vel, dtype=float), np.asarray(omega, dtype=float)
+    shape = np.broadcast_shapes(vel.shape, omega.shape)
     r_t = tail_rotor_position(params)
-    thrust = np.array([0.0, params.tail_thrust_gain * theta_t, 0.0])
+    force = np.zeros(shape)
+    force[..., 1] = params.tail_thrust_gain * np.asarray(theta_t, dtype=float)
     v_t = -(vel + cross(omega, r_t))
-    drag = 0.5 * rho * np.linalg.norm(v_t) * v_t * params.tail_hub_drag_area
-    force = thrust + drag
+    force += (0.5 * rho * params.tail_hub_drag_area) * np.linalg.norm(v_t, axis=-1)[..., None] * v_t
     moment = cross(r_t, force)
     if params.tailplane_area > 0:
         r_tp = np.array([-params.tailplane_arm, 0.0, 0.0])
         v = -(vel + cross(omega, r_tp))
-        f = np.array(
-            [
-                0.0,
-                0.0,
-                0.5 * rho * params.tailplane_area * params.tailplane_lift_slope * abs(v[0]) * v[2],
-            ]
-        )
+        f = np.zeros(shape)
+        k = 0.5 * rho * params.tailplane_area * params.tailplane_lift_slope
+        f[..., 2] = k * np.abs(v[..., 0]) * v[..., 2]
         force = force + f
         moment = moment + cross(r_tp, f)
     if params.fin_area > 0:
         r_fn = np.array([-params.fin_arm, 0.0, -params.fin_height])
         v = -(vel + cross(omega, r_fn))
-        f = np.array(
-            [0.0, 0.5 * rho * params.fin_area * params.fin_lift_slope * abs(v[0]) * v[1], 0.0]
-        )
+        f = np.zeros(shape)
+        k = 0.5 * rho * params.fin_area * params.fin_lift_slope
+        f[..., 1] = k * np.abs(v[..., 0]) * v[..., 1]
         force = force + f
         moment = moment + cross(r_fn, f)
     return force, moment

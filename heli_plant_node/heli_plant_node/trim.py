@@ -140,9 +140,16 @@ def state_from(params: HelicopterParams, cond: FlightCondition, z: np.ndarray) -
 
 def residual(params: HelicopterParams, cond: FlightCondition, z: np.ndarray) -> np.ndarray:
     """Scaled trim residual (22,) of the averaged model."""
-    x, u = state_from(params, cond, z)
-    xd = model.averaged_derivatives(params, x, u)
-    return np.concatenate([xd[0:6], xd[_RESID_ROTOR]]) * _scales(params)
+    return residuals(params, cond, np.asarray(z)[None])[0]
+
+
+def residuals(params: HelicopterParams, cond: FlightCondition, Z: np.ndarray) -> np.ndarray:
+    """Scaled trim residuals (B, 22) for several unknown vectors at once."""
+    XU = [state_from(params, cond, z) for z in Z]
+    X = np.array([a for a, _ in XU])
+    U = np.array([b for _, b in XU])
+    xd = model.averaged_batch(params, X, U)
+    return np.concatenate([xd[:, 0:6], xd[:, _RESID_ROTOR]], axis=1) * _scales(params)
 
 
 def _initial_guess() -> np.ndarray:
@@ -155,13 +162,9 @@ def _initial_guess() -> np.ndarray:
 
 
 def _jacobian(params, cond, z, r0):
-    J = np.empty((22, 22))
-    for j in range(22):
-        h = 1e-7 * max(1.0, abs(z[j]))
-        zp = z.copy()
-        zp[j] += h
-        J[:, j] = (residual(params, cond, zp) - r0) / h
-    return J
+    h = 1e-7 * np.maximum(1.0, np.abs(z))
+    Z = np.tile(z, (22, 1)) + np.diag(h)
+    return ((residuals(params, cond, Z) - r0[None, :]) / h[:, None]).T
 
 
 def _newton(params, cond, z, max_iter=30):

@@ -259,8 +259,8 @@ class CondensedMPC:
             else:
                 hi_names.append(nm)
                 lo_names.append(nm)
-        if soft:
-            hi_names[nz - 1] = lo_names[nz - 1] = "slack_bound"
+        if soft:  # the eps >= 0 bound is reported as "slack" (eps > 0) instead
+            hi_names[nz - 1] = lo_names[nz - 1] = None
         self._hi_names, self._lo_names = hi_names, lo_names
         self.u_lo_dev = np.asarray(s.input_min) - self.u_trim
         self.u_hi_dev = np.asarray(s.input_max) - self.u_trim
@@ -307,11 +307,13 @@ class CondensedMPC:
         < 0: at the lower bound), deduplicated over the horizon, plus "slack" if eps > 0."""
         out: list[str] = []
         if lam is not None:
-            hi, lo = self._hi_names, self._lo_names
-            for i in lam.nonzero()[0].tolist():
-                nm = hi[i] if lam[i] > 0 else lo[i]
-                if nm not in out and nm != "slack_bound":
-                    out.append(nm)
+            idx = lam.nonzero()[0]
+            if len(idx):
+                hi, lo = self._hi_names, self._lo_names
+                for i, li in zip(idx.tolist(), lam[idx].tolist()):
+                    nm = hi[i] if li > 0 else lo[i]
+                    if nm is not None and nm not in out:
+                        out.append(nm)
         if self.soft and slack > tol:
             out.append("slack")
         return out

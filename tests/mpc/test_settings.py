@@ -83,3 +83,34 @@ def test_reconfigure_is_validated_and_applied_next_step(standin) -> None:
     c.reconfigure(disturbance="none")
     c.step(z, r)
     assert c.estimator.disturbances == ()
+
+
+def test_reconfigure_keeps_the_estimate(standin) -> None:
+    """Re-applying unchanged settings rebuilds the QP but leaves the trajectory as it was."""
+    rng = np.random.default_rng(5)
+    a, b = Controller(standin), Controller(standin)
+    for k in range(40):
+        z = standin.x_trim[:9] + rng.standard_normal(9) * 1e-3
+        r = np.array([-0.2 if k > 5 else 0.0, 0.0, 0.0])
+        if k == 20:
+            b.reconfigure(Q=(1.0, 1.0, 1.0), disturbance="input")
+        ua, _ = a.step(z, r)
+        ub, _ = b.step(z, r)
+        np.testing.assert_allclose(ub, ua, atol=1e-12)
+
+
+def test_time_varying_filter_controller_matches_steady(standin) -> None:
+    """The time-varying filter path gives the steady-filter commands once P has converged
+    (to 1e-3 rad: the early, different gains leave a slowly decaying estimate difference)."""
+    from heli_mpc_node.settings import EstimatorSettings
+
+    a = Controller(standin, estimator=EstimatorSettings(disturbance="none"))
+    b = Controller(standin, estimator=EstimatorSettings(disturbance="none", kind="time_varying"))
+    rng = np.random.default_rng(6)
+    for k in range(400):
+        z = standin.x_trim[:9] + rng.standard_normal(9) * 1e-4
+        r = np.array([-0.1 if k > 300 else 0.0, 0.0, 0.0])
+        ua, _ = a.step(z, r)
+        ub, info = b.step(z, r)
+    assert not info.held
+    np.testing.assert_allclose(ub, ua, atol=1e-3)

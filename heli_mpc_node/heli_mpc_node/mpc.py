@@ -114,6 +114,9 @@ class QPData:
     A: np.ndarray
     n_simple: int
     row_names: tuple[str, ...]
+    #: index of the slack eps in z and its linear penalty (None without soft outputs)
+    slack_index: int | None = None
+    slack_weight: float = 0.0
 
 
 class CondensedMPC:
@@ -214,7 +217,9 @@ class CondensedMPC:
         self._n_input_row0 = len(names)
         names += [f"{n}" for _ in range(Hu) for n in INPUT_NAMES]
         names += [f"{ynames[i]}_min" for i in self._lo_idx]
-        self.qp = QPData(H=H, A=A, n_simple=nz, row_names=tuple(names))
+        self.qp = QPData(H=H, A=A, n_simple=nz, row_names=tuple(names),
+                         slack_index=nu if soft else None,
+                         slack_weight=s.slack_linear if soft else 0.0)
         n_rows = nz + A.shape[0]
         self.n_rows = n_rows
         # varying bounds: upper[nz : nz+n_up+nu] = c_up + v_up,

@@ -9,11 +9,12 @@ failed or infeasible solve comes back as ``QPResult(ok=False, status=...)``.
   workspace (Cholesky factor of H and the dual data) is built in ``setup``; ``update`` only
   refreshes f and the bounds, and the previous active set is the warm start.
 * ``osqp``: OSQP 1.x (Stellato et al. 2020) ADMM, tuned for accuracy: eps_abs = eps_rel = 1e-8,
-  solution polishing, warm start from the previous primal/dual pair.  Its KKT matrix is factored
-  in ``setup`` and the loop passes only vectors.  Measured on this QP, fixed-rho ADMM does not
-  reach 1e-8 in 20000 iterations, so OSQP's own rho adaptation stays on: OSQP then refactors its
-  KKT matrix internally when it changes rho, and polishing factors the small reduced system of
-  the active constraints; neither is a rebuild of the MPC matrices.
+  solution polishing, warm start from the previous primal/dual pair, and an exact rescaling of
+  the slack (see OsqpBackend).  Its KKT matrix is factored in ``setup`` and the loop passes only
+  vectors.  Measured on this QP, fixed-rho ADMM does not reach 1e-8 in 20000 iterations, so
+  OSQP's own rho adaptation stays on: OSQP then refactors its KKT matrix internally when it
+  changes rho, and polishing factors the small reduced system of the active constraints;
+  neither is a rebuild of the MPC matrices.
 """
 
 from __future__ import annotations
@@ -84,7 +85,15 @@ class DaqpBackend:
 
 
 class OsqpBackend:
-    """OSQP tuned for accuracy; set up once, then ``update(q, l, u)`` and warm-started solves."""
+    """OSQP tuned for accuracy; set up once, then ``update(q, l, u)`` and warm-started solves.
+
+    Exact rescaling for ADMM: with the exact slack penalty rho_1 eps (rho_1 = 1e4), the
+    multiplier of eps >= 0 is about rho_1 while the others are O(1), and OSQP needed about 5000
+    iterations per solve (often hitting its limit).  OSQP therefore solves for e = rho_1 eps
+    (column scaled by 1/rho_1) with the row of the bound eps >= 0 scaled by rho_1, so both
+    multipliers are O(1); the solution is mapped back.  Measured on example 1's first QPs:
+    175-950 iterations instead of 1450-9000, same solution to 1e-14.
+    """
 
     name = "osqp"
 
@@ -92,12 +101,20 @@ class OsqpBackend:
         import osqp
 
         nz = qp.H.shape[0]
-        P = sp.triu(sp.csc_matrix(qp.H), format="csc")
-        A = sp.vstack([sp.eye(nz), sp.csc_matrix(qp.A)], format="csc")
-        m = A.shape[0]
+        A_full = np.vstack([np.eye(nz), qp.A])
+        m = A_full.shape[0]
+        self._dc = np.ones(nz)  # z = dc * z_osqp
+        self._dr = np.ones(m)  # rows scaled by dr
+        if qp.slack_index is not None and qp.slack_weight > 0:
+            self._dc[qp.slack_index] = 1.0 / qp.slack_weight
+            self._dr[qp.slack_index] = qp.slack_weight
+        self._scaled = bool(np.any(self._dc != 1.0))
+        H = qp.H * self._dc[:, None] * self._dc[None, :]
+        A = A_full * self._dc[None, :] * self._dr[:, None]
+        P = sp.triu(sp.csc_matrix(H), format="csc")
         self._solver = osqp.OSQP()
         self._solver.setup(
-            P, np.zeros(nz), A, np.full(m, -np.inf), np.full(m, np.inf),
+            P, np.zeros(nz), sp.csc_matrix(A), np.full(m, -np.inf), np.full(m, np.inf),
             eps_abs=1e-8, eps_rel=1e-8, eps_prim_inf=1e-9, eps_dual_inf=1e-9,
             polishing=True, polish_refine_iter=5, warm_starting=True, adaptive_rho=True,
             max_iter=int(max_iter), verbose=False,
@@ -107,6 +124,8 @@ class OsqpBackend:
     def solve(self, f: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> QPResult:
         t0 = time.perf_counter()
         try:
+            if self._scaled:
+                f, lower, upper = f * self._dc, lower * self._dr, upper * self._dr
             self._solver.update(q=f, l=lower, u=upper)
             res = self._solver.solve(raise_error=False)
         except Exception as exc:  # never raise in the loop
@@ -117,9 +136,9 @@ class OsqpBackend:
             np.all(np.isfinite(res.x)))
         if not ok:
             return QPResult(None, False, status, int(res.info.iter), dt)
-        y = np.array(res.y)
+        y = np.array(res.y) * self._dr
         y[np.abs(y) <= 1e-9 * max(1.0, float(np.abs(y).max(initial=0.0)))] = 0.0
-        return QPResult(np.array(res.x), True, status, int(res.info.iter), dt, y)
+        return QPResult(np.array(res.x) * self._dc, True, status, int(res.info.iter), dt, y)
 
 
 def make_backend(name: str, qp: QPData, max_iter: int = 2000) -> DaqpBackend | OsqpBackend:

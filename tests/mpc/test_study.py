@@ -106,13 +106,13 @@ def test_cli_writes_metrics_and_figures(tmp_path, capsys) -> None:
         assert (tmp_path / "example4_linear" / name).stat().st_size > 1000
 
 
-def test_osqp_and_daqp_close_the_same_loop() -> None:
-    """The same example with either back-end gives the same commands (to 1e-6 rad)."""
-    s = dataclasses.replace(load_scenario("example1"), duration=1.0)
-    runs = [run_study(dataclasses.replace(s, mpc=updated(s.mpc, {"backend": b})))
-            for b in ("daqp", "osqp")]
-    assert all(not i.held for r in runs for i in r.infos)
-    np.testing.assert_allclose(runs[0].command, runs[1].command, atol=1e-6)
+@pytest.mark.parametrize("n", [1, 4])
+def test_osqp_and_daqp_close_the_same_loop(results, n: int) -> None:
+    """The whole example with either back-end gives the same commands (to 1e-8 rad)."""
+    s = load_scenario(f"example{n}")
+    osqp_run = run_study(dataclasses.replace(s, mpc=updated(s.mpc, {"backend": "osqp"})))
+    assert not any(i.held for i in osqp_run.infos)
+    np.testing.assert_allclose(osqp_run.command, results[n].command, atol=1e-8)
 
 
 def test_cli_rejects_bad_arguments(capsys) -> None:

@@ -4,7 +4,11 @@ Per tick k (brief, "Times"): measurement z_k (9 absolute fuselage states, SI) an
 ([phi, theta, psi] variations from trim, rad) in; absolute command u_k out, held over
 [t_k, t_k+1).  Inside: x(k|k) from the Kalman filter, the QP of eqs. 27-29, u_k = u_{k-1} + du_0,
 then the filter's time update with u_k.  A failed or infeasible QP never raises: the controller
-holds u_{k-1} (clipped to the input limits) and reports ``held=True`` and the solver status.
+holds u_{k-1} (clipped to the input limits) and reports ``held=True`` and the solver status; so
+does a measurement or reference with NaN/inf (status "invalid_input", the measurement update is
+skipped).  A reference outside the Euler-angle limits is clipped to them (the reference module
+warns about that when the scenario is built).  With a steady-state filter both Kalman updates
+and the MPC's vectors are one matrix-vector product per tick (see ``_fuse``).
 """
 
 from __future__ import annotations

@@ -32,6 +32,7 @@ N_NODES = 10
 
 @lru_cache(maxsize=16)
 def _nodes(params: HelicopterParams) -> tuple[np.ndarray, ...]:
+    """Node positions r_AS (n, 3) and the per-node weights of the three terms of eq. 12."""
     xi, w = np.polynomial.legendre.leggauss(N_NODES)
     t = 0.5 * (xi + 1.0)
     wt = 0.5 * w
@@ -43,7 +44,11 @@ def _nodes(params: HelicopterParams) -> tuple[np.ndarray, ...]:
     r_as = np.stack(
         [params.fuselage_nose_x - s, np.zeros_like(s), np.full_like(s, params.fuselage_nose_z)], -1
     )
-    return r_as, ds, rf, rf_drf
+    rho = params.air_density
+    k_lift = params.fuselage_lift_factor * rho * 2.0 * np.pi * rf_drf
+    k_fric = 0.5 * rho * params.fuselage_cd_friction * 2.0 * rf * ds
+    k_pres = 0.5 * rho * params.fuselage_cd_pressure * 2.0 * rf * ds
+    return r_as, k_lift, k_fric, k_pres
 
 
 def fuselage_loads(
@@ -52,37 +57,25 @@ def fuselage_loads(
     """Force and moment about the cg (body axes) of the fuselage; lambda0 (K,) -> (K, 3) each.
 
     vel, omega: (3,) shared, or per case (K, 3)."""
-    r_as, ds, rf, rf_drf = _nodes(params)
-    rho = params.air_density
+    r_as, k_lift, k_fric, k_pres = _nodes(params)
     lam = np.atleast_1d(np.asarray(lambda0, dtype=float))
     vel, omega = np.asarray(vel, dtype=float), np.asarray(omega, dtype=float)
     kin = vel[..., None, :] + cross(omega[..., None, :], r_as)  # (n, 3) or (K, n, 3)
-    air = -np.broadcast_to(kin, (lam.size,) + r_as.shape).copy()
-    air[:, :, 2] += params.fuselage_downwash_factor * lam[:, None]
-    v1 = air[:, :, 0]
-    v_perp = air.copy()
-    v_perp[:, :, 0] = 0.0
-    speed = np.linalg.norm(air, axis=-1)
-    perp = np.linalg.norm(v_perp, axis=-1)
-    lift = (
-        params.fuselage_lift_factor
-        * rho
-        * v_perp
-        * (-v1)[..., None]
-        * (2.0 * np.pi * rf_drf)[None, :, None]
-    )
-    drag = (
-        0.5
-        * rho
-        * (
-            (speed * params.fuselage_cd_friction * 2.0 * rf * ds)[..., None] * air
-            + (perp * params.fuselage_cd_pressure * 2.0 * rf * ds)[..., None] * v_perp
-        )
-    )
-    df = lift + drag
+    air = -np.broadcast_to(kin, (lam.size,) + r_as.shape)
+    air = air + (params.fuselage_downwash_factor * lam)[:, None, None] * _EZ
+    v1 = air[..., 0]
+    v_perp = air * _PERP
+    perp2 = v_perp[..., 1] ** 2 + v_perp[..., 2] ** 2
+    speed = np.sqrt(perp2 + v1**2)
+    perp = np.sqrt(perp2)
+    df = (k_fric * speed)[..., None] * air + (k_pres * perp - k_lift * v1)[..., None] * v_perp
     force = df.sum(axis=1)
-    moment = cross(r_as[None, :, :], df).sum(axis=1)
+    moment = cross(r_as, df).sum(axis=1)
     return force, moment
+
+
+_EZ = np.array([0.0, 0.0, 1.0])
+_PERP = np.array([0.0, 1.0, 1.0])
 
 
 def fuselage_planform_area(params: HelicopterParams) -> float:

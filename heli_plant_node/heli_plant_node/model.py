@@ -213,16 +213,19 @@ def _assemble(
 
     # ---- mass matrix and right-hand side (22 x 22 per case)
     G = np.zeros((N, N_BLADES, 9, 3, N_Z))
-    G[..., 0:3] = np.eye(3)
-    G[..., 3:6] = -skew(kin.r)
-    gq = np.einsum("kbij,kbpjl->kbpil", kin.E, kin.J)
+    G[..., 0, 0] = G[..., 1, 1] = G[..., 2, 2] = 1.0
+    r = kin.r  # columns 3:6 hold -[r x]
+    G[..., 0, 4], G[..., 0, 5] = r[..., 2], -r[..., 1]
+    G[..., 1, 3], G[..., 1, 5] = -r[..., 2], r[..., 0]
+    G[..., 2, 3], G[..., 2, 4] = r[..., 1], -r[..., 0]
+    gq = kin.E[:, :, None] @ kin.J  # (N, 4, 9, 3, 4): body-axes dr/dq
     for b in range(N_BLADES):
         G[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] = gq[:, b]
     dm = geo.dm[None, None, :, None]
-    f_aero = np.einsum("kbij,kbpj->kbpi", kin.E, aero.f_rot)
+    f_aero = (kin.E[:, :, None] @ aero.f_rot[..., None])[..., 0]
     f_pt = f_aero - dm * kin.a_rest
     Gf = G.reshape(N, -1, N_Z)
-    Gs = Gf * np.repeat(np.tile(np.sqrt(geo.dm), N_BLADES), 3)[None, :, None]
+    Gs = Gf * geo.sqrt_dm_rows[None, :, None]
     M = np.swapaxes(Gs, 1, 2) @ Gs  # sum_P dm G_P^T G_P
     F = (np.swapaxes(Gf, 1, 2) @ f_pt.reshape(N, -1, 1))[..., 0]
 

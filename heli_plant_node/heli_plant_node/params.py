@@ -145,6 +145,13 @@ class HelicopterParams:
     hover_speed: float
     name: str = "custom"
 
+    def __hash__(self) -> int:  # cached: the parameter set keys several lru_caches per evaluation
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = hash(tuple(getattr(self, f.name) for f in dataclasses.fields(self)))
+            object.__setattr__(self, "_hash", h)
+        return h
+
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             if f.name == "name":

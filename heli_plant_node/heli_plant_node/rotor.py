@@ -61,6 +61,7 @@ class RotorGeometry:
     r_hub: np.ndarray  # (3,)
     blade_offsets: np.ndarray  # (4,) psi_i - psi
     signs: np.ndarray  # (4,) (-1)^i, i = 1..4
+    sqrt_dm_rows: np.ndarray  # (4 * 9 * 3,) sqrt(dm) per row of the stacked point Jacobians
 
 
 @lru_cache(maxsize=16)
@@ -101,6 +102,7 @@ def geometry(params: HelicopterParams) -> RotorGeometry:
         r_hub=np.array([params.hub_x, 0.0, -params.hub_height]),
         blade_offsets=-0.5 * np.pi * (i - 1),
         signs=(-1.0) ** i,
+        sqrt_dm_rows=np.repeat(np.tile(np.sqrt(params.blade_line_density * dr), N_BLADES), 3),
     )
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -18,8 +19,13 @@ import yaml
 
 from .errors import ConfigError
 
-#: Where the named configurations live (repo/config/helicopter).
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "config" / "helicopter"
+#: Where the named configurations live: $HELI_CONFIG_DIR if set, else repo/config/helicopter
+#: (an editable install; a non-editable install needs the YAMLs shipped, see the report).
+CONFIG_DIR = Path(
+    os.environ.get(
+        "HELI_CONFIG_DIR", str(Path(__file__).resolve().parents[2] / "config" / "helicopter")
+    )
+)
 NAMED_CONFIGS = {"paper": "puma_paper.yaml", "padfield": "puma_padfield.yaml"}
 
 # sign rule per field: "pos" (> 0), "nonneg" (>= 0), "any" (signed, finite)
@@ -252,7 +258,13 @@ def resolve_config_path(name_or_path: str | Path) -> Path:
     """'paper' / 'padfield' -> the YAML in config/helicopter; otherwise a file path."""
     key = str(name_or_path)
     if key in NAMED_CONFIGS:
-        return CONFIG_DIR / NAMED_CONFIGS[key]
+        path = CONFIG_DIR / NAMED_CONFIGS[key]
+        if not path.is_file():
+            raise ConfigError(
+                f"helicopter config {key!r}: {path} not found; set HELI_CONFIG_DIR to the "
+                "directory holding puma_paper.yaml / puma_padfield.yaml"
+            )
+        return path
     path = Path(key)
     if not path.is_file():
         raise ConfigError(

@@ -33,9 +33,19 @@ def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> 
     params = out.parent / f"{out.name}_executor.yaml"
     params.write_text(f"/**:\n  ros__parameters:\n    executor: {executor}\n")
     t0 = time.monotonic()
-    result = launch(LaunchOptions(scenario=scenario, out=out, mode=mode, rate=1.0,
-                                  duration=duration, plots=False, overwrite=True, quiet=True,
-                                  params_files=(params,)))
+    result = launch(
+        LaunchOptions(
+            scenario=scenario,
+            out=out,
+            mode=mode,
+            rate=1.0,
+            duration=duration,
+            plots=False,
+            overwrite=True,
+            quiet=True,
+            params_files=(params,),
+        )
+    )
     stats = dict(result.plant_stats)
     stats["exit_code"] = result.exit_code
     stats["reason"] = result.reason
@@ -55,19 +65,27 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_stack_"))
     out.mkdir(parents=True, exist_ok=True)
-    figures: dict = {"scenario": args.scenario, "executor": args.executor,
-                     "cpus": os.cpu_count(), "load_avg_1min": os.getloadavg()[0]}
+    figures: dict = {
+        "scenario": args.scenario,
+        "executor": args.executor,
+        "cpus": os.cpu_count(),
+        "load_avg_1min": os.getloadavg()[0],
+    }
     if args.realtime_s > 0:
-        figures["realtime"] = run(args.scenario, out / "realtime", "realtime", args.realtime_s,
-                                  args.executor)
+        figures["realtime"] = run(
+            args.scenario, out / "realtime", "realtime", args.realtime_s, args.executor
+        )
     if args.lockstep_s > 0:
-        figures["lockstep"] = run(args.scenario, out / "lockstep", "lockstep", args.lockstep_s,
-                                  args.executor)
+        figures["lockstep"] = run(
+            args.scenario, out / "lockstep", "lockstep", args.lockstep_s, args.executor
+        )
     if args.json:
         print(json.dumps(figures, indent=2))
         return 0
-    print(f"stack benchmark, scenario {args.scenario}, executor {args.executor}, "
-          f"{figures['cpus']} CPUs, load average {figures['load_avg_1min']:.2f} at start")
+    print(
+        f"stack benchmark, scenario {args.scenario}, executor {args.executor}, "
+        f"{figures['cpus']} CPUs, load average {figures['load_avg_1min']:.2f} at start"
+    )
     for name, goal in (("realtime", "goal: 0 missed, p99 <= 3 ms"), ("lockstep", "goal >= 20x")):
         s = figures.get(name)
         if s is None:

@@ -13,4 +13,4 @@ heli_plant:
     startup_timeout_s: 60.0   # give up when the peers have not come by then
     command_timeout_s: 10.0   # lockstep: give up when the command for t_k does not come
     stats_file: ""            # write a JSON run summary (ticks, missed deadlines, latency) here
-    diagnostics_every: 1      # /diagnostics every N ticks (0 = never)
+    diagnostics_every: 27     # /diagnostics every N ticks (27 = once per simulated second; 0 = never)

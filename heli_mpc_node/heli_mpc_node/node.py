@@ -50,8 +50,16 @@ NODE_NAME = "heli_mpc"
 
 #: MPC settings (heli_mpc_node.settings.MPCSettings fields) exposed as run-time parameters.
 TUNABLE: tuple[str, ...] = (
-    "Q", "R", "euler_min", "euler_max", "rate_max", "input_min", "input_max", "increment_max",
-    "slack_linear", "slack_quadratic",
+    "Q",
+    "R",
+    "euler_min",
+    "euler_max",
+    "rate_max",
+    "input_min",
+    "input_max",
+    "increment_max",
+    "slack_linear",
+    "slack_quadratic",
 )
 
 
@@ -67,8 +75,9 @@ def _to_param(value: Any) -> Any:
 def _same(a: Any, b: Any) -> bool:
     if isinstance(a, list | tuple) and isinstance(b, list | tuple):
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
-    return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a)
-                      and math.isnan(b))
+    return a == b or (
+        isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)
+    )
 
 
 class MPCNode(HeliNode):
@@ -78,10 +87,15 @@ class MPCNode(HeliNode):
         ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
         ParamSpec("wait_for_peers", True, "hold commands until the plant subscribes to them"),
         ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
-        ParamSpec("reference_wait_s", 1.0,
-                  "wall seconds to wait for the reference of a measurement's stamp", positive),
-        ParamSpec("diagnostics_every", 1, "publish /diagnostics every N steps (0 = never)",
-                  non_negative),
+        ParamSpec(
+            "reference_wait_s",
+            1.0,
+            "wall seconds to wait for the reference of a measurement's stamp",
+            positive,
+        ),
+        ParamSpec(
+            "diagnostics_every", 1, "publish /diagnostics every N steps (0 = never)", non_negative
+        ),
     )
     LATE_PARAM_NAMES = TUNABLE
 
@@ -105,8 +119,10 @@ class MPCNode(HeliNode):
         settings = self.controller.settings
         initial = {name: _to_param(getattr(settings, name)) for name in TUNABLE}
         given = self.declare_late(
-            [ParamSpec(n, v, f"MPC setting {n} (run-time tunable)", dynamic=True)
-             for n, v in initial.items()]
+            [
+                ParamSpec(n, v, f"MPC setting {n} (run-time tunable)", dynamic=True)
+                for n, v in initial.items()
+            ]
         )
         changed = {n: v for n, v in given.items() if not _same(v, initial[n])}
         if changed:
@@ -117,14 +133,21 @@ class MPCNode(HeliNode):
 
         rec = 1 if p["recording"] else 0
         peers = p["wait_for_peers"]
-        self.pub_cmd = self.publisher(JointState, topics.COMMAND, profile(topics.COMMAND),
-                                      peers=(1 + rec) if peers else 0)
-        self.pub_diag = self.publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                       profile(topics.DIAGNOSTICS), peers=rec if peers else 0)
-        self.create_subscription(JointState, topics.MEASUREMENT, self._on_measurement,
-                                 profile(topics.MEASUREMENT))
-        self.create_subscription(JointState, topics.REFERENCE, self._on_reference,
-                                 profile(topics.REFERENCE))
+        self.pub_cmd = self.publisher(
+            JointState, topics.COMMAND, profile(topics.COMMAND), peers=(1 + rec) if peers else 0
+        )
+        self.pub_diag = self.publisher(
+            DiagnosticArray,
+            topics.DIAGNOSTICS,
+            profile(topics.DIAGNOSTICS),
+            peers=rec if peers else 0,
+        )
+        self.create_subscription(
+            JointState, topics.MEASUREMENT, self._on_measurement, profile(topics.MEASUREMENT)
+        )
+        self.create_subscription(
+            JointState, topics.REFERENCE, self._on_reference, profile(topics.REFERENCE)
+        )
         self.measurements: dict[int, tuple[np.ndarray, float]] = {}  # stamp -> (z, wall)
         self.references: dict[int, np.ndarray] = {}
         self.last_solved = -1
@@ -182,8 +205,11 @@ class MPCNode(HeliNode):
             return
         if self.gate.ready():
             self.pub_cmd.publish(convert.command_msg(self.last_command, hold_stamp))
-            self.pub_diag.publish(convert.diagnostic_array(hold_stamp, [self._status(
-                held=True, reason=f"measurement rejected: {exc}")]))
+            self.pub_diag.publish(
+                convert.diagnostic_array(
+                    hold_stamp, [self._status(held=True, reason=f"measurement rejected: {exc}")]
+                )
+            )
 
     # -- solving -----------------------------------------------------------------------------
     def _process(self) -> None:
@@ -210,8 +236,7 @@ class MPCNode(HeliNode):
         for s in old[:-1] if len(old) > 1 else []:
             del self.references[s]
 
-    def _solve(self, ns: int, z: np.ndarray, ref: np.ndarray, stale: bool,
-               arrived: float) -> None:
+    def _solve(self, ns: int, z: np.ndarray, ref: np.ndarray, stale: bool, arrived: float) -> None:
         stamp = convert.ns_to_stamp(ns)
         command, info = self.controller.step(z, ref)
         self.last_command = np.asarray(command, dtype=float)
@@ -223,8 +248,7 @@ class MPCNode(HeliNode):
         self.node_time_s = time.perf_counter() - arrived
         every = self.params["diagnostics_every"]
         if every and (self.steps - 1) % every == 0:
-            self.pub_diag.publish(convert.diagnostic_array(
-                stamp, [self._status(stale=stale)]))
+            self.pub_diag.publish(convert.diagnostic_array(stamp, [self._status(stale=stale)]))
 
     def _status(self, held: bool = False, reason: str = "", stale: bool = False) -> Any:
         info = self.last_info
@@ -237,15 +261,17 @@ class MPCNode(HeliNode):
             "clock_s": self.get_clock().now().nanoseconds * 1e-9,
         }
         if info is not None:
-            values.update({
-                "solve_time_s": float(info.solve_time_s),
-                "step_time_s": float(info.step_time_s),
-                "node_time_s": self.node_time_s,
-                "iterations": int(info.iterations),
-                "status": str(info.status),
-                "slack": float(info.slack),
-                "active": ",".join(info.active) if info.active else "none",
-            })
+            values.update(
+                {
+                    "solve_time_s": float(info.solve_time_s),
+                    "step_time_s": float(info.step_time_s),
+                    "node_time_s": self.node_time_s,
+                    "iterations": int(info.iterations),
+                    "status": str(info.status),
+                    "slack": float(info.slack),
+                    "active": ",".join(info.active) if info.active else "none",
+                }
+            )
         held = held or bool(getattr(info, "held", False))
         values["held"] = held
         values["reference_stale"] = stale

@@ -45,10 +45,12 @@ def compare_with_study(bag: Path, scenario: Any) -> tuple[dict[str, float], Any,
     diffs: dict[str, float] = {}
     for key in KEYS:
         rec, ref = np.asarray(data[key]), np.asarray(getattr(study, key))
-        diffs[key] = (float(np.max(np.abs(rec - ref))) if rec.shape == ref.shape
-                      else float("inf"))
-    diffs["t"] = (float(np.max(np.abs(np.asarray(data["t"]) - study.t)))
-                  if len(data["t"]) == len(study.t) else float("inf"))
+        diffs[key] = float(np.max(np.abs(rec - ref))) if rec.shape == ref.shape else float("inf")
+    diffs["t"] = (
+        float(np.max(np.abs(np.asarray(data["t"]) - study.t)))
+        if len(data["t"]) == len(study.t)
+        else float("inf")
+    )
     return diffs, study, data
 
 
@@ -61,10 +63,15 @@ def metrics_lines(data: dict, study: Any, scenario: Any) -> list[str]:
     m = compute_metrics(run, scenario)
     lines = [f"tracking of {m['tracked']} (true state, variation from trim), per reference step:"]
     for s in m["tracking"]["per_step"]:
-        settle = "not settled" if s["settling_time_s"] is None else \
-            f"settles in {s['settling_time_s']:.3f} s"
-        lines.append(f"  t={s['t_s']:.2f} s  r={s['reference']:+.3f} rad  rms error "
-                     f"{s['rms_error']:.4f} rad  final error {s['final_error']:+.5f} rad  {settle}")
+        settle = (
+            "not settled"
+            if s["settling_time_s"] is None
+            else f"settles in {s['settling_time_s']:.3f} s"
+        )
+        lines.append(
+            f"  t={s['t_s']:.2f} s  r={s['reference']:+.3f} rad  rms error "
+            f"{s['rms_error']:.4f} rad  final error {s['final_error']:+.5f} rad  {settle}"
+        )
     viol = m["max_euler_violation"]
     lines.append(
         "largest limit violations: "
@@ -79,7 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="heli demo",
         description="The paper's first example through the whole ROS 2 stack in lockstep, "
-                    "recorded to MCAP, summarised, checked against the in-process study, plotted.",
+        "recorded to MCAP, summarised, checked against the in-process study, plotted.",
     )
     p.add_argument("--out", type=Path, default=Path("runs/example1"), help="output directory")
     p.add_argument("--scenario", default="example1", help=argparse.SUPPRESS)
@@ -91,11 +98,18 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """``heli demo``; see the module docstring."""
     args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
-    print(f"heli demo: paper example 1 through the ROS 2 stack (lockstep) -> {args.out}",
-          flush=True)
+    print(
+        f"heli demo: paper example 1 through the ROS 2 stack (lockstep) -> {args.out}", flush=True
+    )
     try:
-        opts = LaunchOptions(scenario=args.scenario, out=args.out, mode="lockstep",
-                             duration=args.duration, domain_id=args.domain_id, overwrite=True)
+        opts = LaunchOptions(
+            scenario=args.scenario,
+            out=args.out,
+            mode="lockstep",
+            duration=args.duration,
+            domain_id=args.domain_id,
+            overwrite=True,
+        )
         result = launch(opts)
     except LaunchError as exc:
         print(f"heli demo: error: {exc}", file=sys.stderr)
@@ -110,21 +124,35 @@ def main(argv: Sequence[str] | None = None) -> int:
         scenario = apply_overrides(load_checked(args.scenario), duration=args.duration)
         diffs, study, data = compare_with_study(result.bag, scenario)
     except Exception as exc:  # report, do not hide: the comparison is part of the demo
-        print(f"heli demo: FAILED: cannot compare the recording with the in-process study: "
-              f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        print(
+            f"heli demo: FAILED: cannot compare the recording with the in-process study: "
+            f"{type(exc).__name__}: {exc}",
+            file=sys.stderr,
+        )
         return 1
     worst = max(diffs[k] for k in KEYS)
-    print("ROS lockstep run vs in-process study (same seed), largest |difference|: "
-          + ", ".join(f"{k} {diffs[k]:.2e}" for k in KEYS))
+    print(
+        "ROS lockstep run vs in-process study (same seed), largest |difference|: "
+        + ", ".join(f"{k} {diffs[k]:.2e}" for k in KEYS)
+    )
     for line in metrics_lines(data, study, scenario):
         print(line)
-    (args.out / "demo.json").write_text(json.dumps(
-        {"max_difference": diffs, "tolerance": TOLERANCE, "plots": result.plots}, indent=2) + "\n")
-    print(f"recording: {result.bag} (open the .mcap in Foxglove Studio, or "
-          f"`heli mcap inspect {result.bag}`)")
+    (args.out / "demo.json").write_text(
+        json.dumps(
+            {"max_difference": diffs, "tolerance": TOLERANCE, "plots": result.plots}, indent=2
+        )
+        + "\n"
+    )
+    print(
+        f"recording: {result.bag} (open the .mcap in Foxglove Studio, or "
+        f"`heli mcap inspect {result.bag}`)"
+    )
     if not worst <= TOLERANCE:
-        print(f"heli demo: FAILED: the ROS run differs from the study by {worst:.3e} "
-              f"(> {TOLERANCE:g})", file=sys.stderr)
+        print(
+            f"heli demo: FAILED: the ROS run differs from the study by {worst:.3e} "
+            f"(> {TOLERANCE:g})",
+            file=sys.stderr,
+        )
         return 1
     print(f"heli demo: OK (reproduces the study to {worst:.1e} <= {TOLERANCE:g})")
     return 0

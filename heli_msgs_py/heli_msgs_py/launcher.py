@@ -106,9 +106,10 @@ class LaunchOptions:
     startup_timeout_s: float = 60.0
     timeout_s: float = 0.0  #: 0 = derived from the duration
     quiet: bool = False
-    #: niceness added to the recorder and the reference node (one tick ahead, off the critical
-    #: path), so that on a busy machine the plant and the MPC get the CPU first
-    background_nice: int = 5
+    #: niceness added to the reference node (one tick ahead, off the critical path); 0 by
+    #: default: measured without a clear effect here. The recorder always runs at normal
+    #: priority (it must not fall behind).
+    background_nice: int = 0
 
     def __post_init__(self) -> None:
         if self.mode not in ("lockstep", "realtime"):
@@ -253,27 +254,40 @@ class Launch:
         return scenario, files
 
     # -- processes ---------------------------------------------------------------------------
-    def _spawn(self, name: str, argv: list[str], env: dict[str, str],
-               capture_stdout: bool = False, nice: int = 0) -> Child:
+    def _spawn(
+        self,
+        name: str,
+        argv: list[str],
+        env: dict[str, str],
+        capture_stdout: bool = False,
+        nice: int = 0,
+    ) -> Child:
         log_path = self.opts.out / "logs" / f"{name}.log"
         log = open(log_path, "w", buffering=1)  # noqa: SIM115 - closed in _close_logs
         log.write("$ " + " ".join(argv) + "\n")
         proc = subprocess.Popen(
-            argv, env=env, stdin=subprocess.DEVNULL,
-            stdout=subprocess.PIPE if capture_stdout else log, stderr=log,
-            text=True, start_new_session=True,
+            argv,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE if capture_stdout else log,
+            stderr=log,
+            text=True,
+            start_new_session=True,
         )
         if nice:  # lowering a child's priority needs no privileges
             with contextlib.suppress(OSError):
-                os.setpriority(os.PRIO_PROCESS, proc.pid, os.getpriority(
-                    os.PRIO_PROCESS, proc.pid) + nice)
+                os.setpriority(
+                    os.PRIO_PROCESS, proc.pid, os.getpriority(os.PRIO_PROCESS, proc.pid) + nice
+                )
         child = Child(name, argv, log_path, proc, log)
         if capture_stdout:
+
             def pump() -> None:
                 assert proc.stdout is not None
                 for line in proc.stdout:
                     child.lines.append(line.rstrip("\n"))
                     log.write(line)
+
             child.reader = threading.Thread(target=pump, daemon=True)
             child.reader.start()
         self.children[name] = child
@@ -282,8 +296,9 @@ class Launch:
     def _start_recorder(self, env: dict[str, str]) -> Child:
         from heli_msgs_py.recorder import recorder_command
 
-        child = self._spawn(RECORDER, recorder_command(self.opts.out / "bag"), env,
-                            capture_stdout=True, nice=self.opts.background_nice)
+        child = self._spawn(
+            RECORDER, recorder_command(self.opts.out / "bag"), env, capture_stdout=True
+        )
         deadline = time.monotonic() + self.opts.startup_timeout_s
         while time.monotonic() < deadline:
             if any(line.startswith("READY") for line in child.lines):
@@ -335,32 +350,46 @@ class Launch:
         duration = float(scenario.duration)
         ticks = int(round(duration / dt))
         timeout = opts.timeout_s or (
-            opts.startup_timeout_s + 60.0
+            opts.startup_timeout_s
+            + 60.0
             + (duration / opts.rate * 1.5 if opts.mode == "realtime" else duration * 20.0)
         )
         mode = "lockstep" if opts.mode == "lockstep" else f"real time x{opts.rate:g}"
-        _log(opts, f"scenario {opts.scenario} ({ticks} ticks, {duration:g} s simulated), {mode}, "
-                   f"ROS_DOMAIN_ID={domain}, loopback discovery, output {opts.out}")
+        _log(
+            opts,
+            f"scenario {opts.scenario} ({ticks} ticks, {duration:g} s simulated), {mode}, "
+            f"ROS_DOMAIN_ID={domain}, loopback discovery, output {opts.out}",
+        )
 
         def on_signal(signum: int, _frame: Any) -> None:
             if self.signalled is None:
                 self.signalled = signal.Signals(signum).name
 
         previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        result = LaunchResult(EXIT_FAILED, "", opts.out, opts.out / "bag" if opts.record else None,
-                              domain_id=domain)
+        result = LaunchResult(
+            EXIT_FAILED, "", opts.out, opts.out / "bag" if opts.record else None, domain_id=domain
+        )
         try:
             if opts.record:
                 self._start_recorder(env)
             for spec in STACK:
-                argv = [sys.executable, "-m", spec.module, "--ros-args",
-                        "--params-file", str(files[spec.name].resolve())]
+                argv = [
+                    sys.executable,
+                    "-m",
+                    spec.module,
+                    "--ros-args",
+                    "--params-file",
+                    str(files[spec.name].resolve()),
+                ]
                 for extra in opts.params_files:
                     argv += ["--params-file", str(Path(extra).resolve())]
-                self._spawn(spec.name, argv, env,
-                            nice=self.opts.background_nice if spec.background else 0)
-            _log(opts, "started " + ", ".join(
-                f"{n} (pid {c.proc.pid})" for n, c in self.children.items()))
+                self._spawn(
+                    spec.name, argv, env, nice=self.opts.background_nice if spec.background else 0
+                )
+            _log(
+                opts,
+                "started " + ", ".join(f"{n} (pid {c.proc.pid})" for n, c in self.children.items()),
+            )
             result.exit_code, result.reason, result.dead_node = self._supervise(timeout)
         except LaunchError as exc:
             result.exit_code, result.reason = EXIT_FAILED, str(exc)
@@ -378,8 +407,10 @@ class Launch:
             closed = [line for line in rec.lines if line.startswith("CLOSED")]
             self.recorder_closed = closed[-1] if closed else ""
             if not closed:
-                result.reason += f"; the recorder did not report closing its file " \
-                                 f"({describe_exit(rec.proc.returncode)})"
+                result.reason += (
+                    f"; the recorder did not report closing its file "
+                    f"({describe_exit(rec.proc.returncode)})"
+                )
         stats_path = opts.out / "plant_stats.json"
         if stats_path.is_file():
             with contextlib.suppress(ValueError):
@@ -402,8 +433,10 @@ class Launch:
                 # anything else that ends is a failure, named
                 early = time.monotonic() - start < 15.0 and code == 2
                 what = "refused to start" if early else "died"
-                reason = (f"node {name} {what} ({describe_exit(code)}); stopped the rest\n"
-                          f"  last lines of {c.log_path}:\n{c.tail()}")
+                reason = (
+                    f"node {name} {what} ({describe_exit(code)}); stopped the rest\n"
+                    f"  last lines of {c.log_path}:\n{c.tail()}"
+                )
                 return (EXIT_CONFIG if early else EXIT_FAILED), reason, name
             if time.monotonic() - start > timeout:
                 why = f"timeout: the scenario did not end within {timeout:.0f} s"
@@ -444,17 +477,29 @@ class Launch:
 def read_back(bag: Path) -> tuple[dict[str, Any], dict[str, Any] | None]:
     """Summary of a recording and its per-tick arrays (via ROSMSG's ``mcap_tools.read_run``)."""
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    counts = {t["topic_metadata"]["name"]: int(t["message_count"])
-              for t in meta.get("topics_with_message_count", [])}
-    summary: dict[str, Any] = {"bag": str(bag), "messages": int(meta.get("message_count", 0)),
-                               "topics": counts}
+    counts = {
+        t["topic_metadata"]["name"]: int(t["message_count"])
+        for t in meta.get("topics_with_message_count", [])
+    }
+    summary: dict[str, Any] = {
+        "bag": str(bag),
+        "messages": int(meta.get("message_count", 0)),
+        "topics": counts,
+    }
     try:
         from heli_msgs_py.mcap_tools import read_run
     except ImportError:
         return summary, None
     run = read_run(bag)
-    data = {k: getattr(run, k) for k in ("t", "state", "measurement", "command", "reference")
-            if hasattr(run, k)} if not isinstance(run, dict) else run
+    data = (
+        {
+            k: getattr(run, k)
+            for k in ("t", "state", "measurement", "command", "reference")
+            if hasattr(run, k)
+        }
+        if not isinstance(run, dict)
+        else run
+    )
     summary["ticks"] = int(len(data.get("t", ())))
     return summary, data
 
@@ -492,29 +537,51 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="heli launch",
         description="Run a scenario through the ROS 2 node stack (plant, reference, MPC, "
-                    "recorder), record it to MCAP, summarise and plot it.",
+        "recorder), record it to MCAP, summarise and plot it.",
     )
     p.add_argument("scenario", help="scenario YAML file or name (e.g. example1)")
     p.add_argument("--out", required=True, type=Path, help="output directory of the run")
     mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--lockstep", action="store_true",
-                      help="each tick waits for its command (deterministic; the default)")
-    mode.add_argument("--rate", type=float, default=None,
-                      help="real time scaled by R (27 Hz x R ticks), late commands are missed")
-    p.add_argument("--duration", type=float, default=0.0,
-                   help="simulated seconds (default: the scenario's)")
+    mode.add_argument(
+        "--lockstep",
+        action="store_true",
+        help="each tick waits for its command (deterministic; the default)",
+    )
+    mode.add_argument(
+        "--rate",
+        type=float,
+        default=None,
+        help="real time scaled by R (27 Hz x R ticks), late commands are missed",
+    )
+    p.add_argument(
+        "--duration", type=float, default=0.0, help="simulated seconds (default: the scenario's)"
+    )
     p.add_argument("--seed", type=int, default=-1, help="noise seed (default: the scenario's)")
-    p.add_argument("--params-file", action="append", default=[], type=Path,
-                   help="extra ROS parameter file for every node (node-name blocks); repeatable")
-    p.add_argument("--domain-id", type=int, default=None,
-                   help="ROS_DOMAIN_ID (default: a fresh one per run)")
+    p.add_argument(
+        "--params-file",
+        action="append",
+        default=[],
+        type=Path,
+        help="extra ROS parameter file for every node (node-name blocks); repeatable",
+    )
+    p.add_argument(
+        "--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a fresh one per run)"
+    )
     p.add_argument("--no-record", action="store_true", help="run without the recorder")
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
     p.add_argument("--overwrite", action="store_true", help="replace an earlier run in --out")
-    p.add_argument("--startup-timeout", type=float, default=60.0,
-                   help="seconds for the nodes to find each other")
-    p.add_argument("--timeout", type=float, default=0.0,
-                   help="seconds for the whole run (default: from the duration)")
+    p.add_argument(
+        "--startup-timeout",
+        type=float,
+        default=60.0,
+        help="seconds for the nodes to find each other",
+    )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=0.0,
+        help="seconds for the whole run (default: from the duration)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     return p
 
@@ -554,8 +621,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"heli launch: error: {exc}", file=sys.stderr)
         return EXIT_CONFIG
     if args.json:
-        print(json.dumps((opts.out / "summary.json").read_text() and json.loads(
-            (opts.out / "summary.json").read_text()), indent=2))
+        print(
+            json.dumps(
+                (opts.out / "summary.json").read_text()
+                and json.loads((opts.out / "summary.json").read_text()),
+                indent=2,
+            )
+        )
     else:
         print(format_summary(result), flush=True)
     if result.exit_code != 0:

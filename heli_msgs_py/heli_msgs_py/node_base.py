@@ -122,7 +122,8 @@ class StartupGate:
 #: Parameters of every node of the stack.
 COMMON_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec(
-        "executor", "events",
+        "executor",
+        "events",
         "events: rclpy.experimental.EventsExecutor where this rclpy has it (about half the "
         "per-message latency), else the SingleThreadedExecutor; single: always the latter",
         one_of("events", "single"),
@@ -203,9 +204,7 @@ class HeliNode(Node):
     LATE_PARAM_NAMES: tuple[str, ...] = ()
 
     def __init__(self, node_name: str, **kwargs: Any) -> None:
-        super().__init__(
-            node_name, automatically_declare_parameters_from_overrides=True, **kwargs
-        )
+        super().__init__(node_name, automatically_declare_parameters_from_overrides=True, **kwargs)
         self._declared_names: set[str] = set()
         self._dynamic: set[str] = set()
         self.params: dict[str, Any] = self._declare_checked(self.PARAMS + COMMON_PARAMS)
@@ -256,9 +255,7 @@ class HeliNode(Node):
         self._dynamic |= {s.name for s in specs if s.dynamic}
         return values
 
-    def watch_dynamic_parameters(
-        self, apply: Callable[[dict[str, Any]], str | None]
-    ) -> None:
+    def watch_dynamic_parameters(self, apply: Callable[[dict[str, Any]], str | None]) -> None:
         """Route changes of dynamic parameters to ``apply(changes) -> reason or None``.
 
         Read-only parameters are refused by rclpy itself; ``apply`` validates the rest and
@@ -323,8 +320,11 @@ class HeliNode(Node):
         """Hook called once before the node is destroyed (publish a final status here)."""
 
 
-def run_node(factory: Callable[[], HeliNode], argv: Sequence[str] | None,
-             tick: Callable[[HeliNode, Any], None] | None = None) -> int:
+def run_node(
+    factory: Callable[[], HeliNode],
+    argv: Sequence[str] | None,
+    tick: Callable[[HeliNode, Any], None] | None = None,
+) -> int:
     """Initialise rclpy with ``argv`` (``--ros-args`` included), build the node, spin, clean up.
 
     SIGINT and SIGTERM end the loop cleanly: the node's ``on_stop`` runs, publishers are flushed,

@@ -14,7 +14,8 @@ Modes (parameter ``mode``):
 - ``lockstep``: step 2 waits for the command whose stamp equals t_k (the explicit handshake of
   the brief; /clock is no barrier since rclpy reads it best effort). Deterministic, as fast as
   the stack goes. A command that does not come within ``command_timeout_s`` ends the node with
-  exit code 3.
+  exit code 3. (The recorder is no part of the handshake: it must keep up by itself; a DDS
+  acknowledgement wait is no flow control here, Fast DDS acknowledges on its 3 s heartbeat.)
 - ``realtime``: a steady wall timer ticks at 27 Hz x ``rate``. At tick k+1 the node applies the
   command stamped t_k if it has arrived; otherwise it keeps the previous command and counts a
   missed deadline. Measurement-to-command latency (wall time from publishing z_k to receiving
@@ -91,7 +92,11 @@ class PlantNode(HeliNode):
         ),
         ParamSpec("stats_file", "", "write a JSON run summary here at exit ('' = none)"),
         ParamSpec(
-            "diagnostics_every", 1, "publish /diagnostics every N ticks (0 = never)", non_negative
+            "diagnostics_every",
+            27,
+            "publish /diagnostics every N ticks (0 = never); 27 = once per simulated second "
+            "(the MPC node reports every tick)",
+            non_negative,
         ),
     )
 
@@ -158,6 +163,7 @@ class PlantNode(HeliNode):
         self.finished = False
         self._timer = None
         self.first_sent_wall = math.nan
+        self.gate_opened_wall = math.nan
         self.first_answer_s = math.nan
         if not self.lockstep:
             steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -226,6 +232,11 @@ class PlantNode(HeliNode):
         self.held = np.array(u, dtype=float)
         self.awaiting = False
         self.k += 1
+        if self.k == 1:
+            self.get_logger().info(
+                f"tick 0 answered {time.monotonic() - self.gate_opened_wall:.3f} s after "
+                "start-up; running"
+            )
         if self.k >= self.n_ticks:
             self._finish()
 
@@ -273,6 +284,7 @@ class PlantNode(HeliNode):
 
     def _check_startup(self) -> None:
         if self.gate.ready():
+            self.gate_opened_wall = time.monotonic()
             self.get_logger().info("peers subscribed; starting")
             return
         if time.monotonic() - self.started_wall > self.params["startup_timeout_s"]:
@@ -303,15 +315,17 @@ class PlantNode(HeliNode):
         elif time.monotonic() - self.first_sent_wall > self.params["command_timeout_s"]:
             self.get_logger().error(
                 f"real time start-up: no answer to the first measurement within "
-                f"{self.params['command_timeout_s']} s; is the MPC node running?")
+                f"{self.params['command_timeout_s']} s; is the MPC node running?"
+            )
             self.request_stop(EXIT_RUNTIME)
 
     def _start_timer(self) -> None:
         self._gate_timer.cancel()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.run_wall_start = time.monotonic()
-        self._timer = self.create_timer(self.dt / self.params["rate"], self._realtime_tick,
-                                        clock=steady)
+        self._timer = self.create_timer(
+            self.dt / self.params["rate"], self._realtime_tick, clock=steady
+        )
 
     def _realtime_tick(self) -> None:
         if self.finished:

@@ -55,10 +55,18 @@ class ReferenceNode(HeliNode):
         ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
         ParamSpec("wait_for_peers", True, "hold references until the MPC node subscribes"),
         ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
-        ParamSpec("duration", 0.0, "simulated seconds of the run (the plant's); 0 = the "
-                  "scenario's", non_negative),
-        ParamSpec("diagnostics_every", 27, "publish /diagnostics every N references (0 = never)",
-                  non_negative),
+        ParamSpec(
+            "duration",
+            0.0,
+            "simulated seconds of the run (the plant's); 0 = the scenario's",
+            non_negative,
+        ),
+        ParamSpec(
+            "diagnostics_every",
+            27,
+            "publish /diagnostics every N references (0 = never)",
+            non_negative,
+        ),
     )
 
     def __init__(self) -> None:
@@ -79,12 +87,18 @@ class ReferenceNode(HeliNode):
             ) from None
         rec = 1 if p["recording"] else 0
         peers = p["wait_for_peers"]
-        self.pub_ref = self.publisher(JointState, topics.REFERENCE, profile(topics.REFERENCE),
-                                      peers=(1 + rec) if peers else 0)
-        self.pub_diag = self.publisher(DiagnosticArray, topics.DIAGNOSTICS,
-                                       profile(topics.DIAGNOSTICS), peers=rec if peers else 0)
-        self.create_subscription(JointState, topics.MEASUREMENT, self._on_measurement,
-                                 profile(topics.MEASUREMENT))
+        self.pub_ref = self.publisher(
+            JointState, topics.REFERENCE, profile(topics.REFERENCE), peers=(1 + rec) if peers else 0
+        )
+        self.pub_diag = self.publisher(
+            DiagnosticArray,
+            topics.DIAGNOSTICS,
+            profile(topics.DIAGNOSTICS),
+            peers=rec if peers else 0,
+        )
+        self.create_subscription(
+            JointState, topics.MEASUREMENT, self._on_measurement, profile(topics.MEASUREMENT)
+        )
         self.n_ticks = int(round(float(scenario.duration) / self.dt))
         self.next_tick = 0  # the next tick whose reference is to be published
         self.published = 0
@@ -123,9 +137,13 @@ class ReferenceNode(HeliNode):
                 self.pub_diag.publish(convert.diagnostic_array(stamp, [self._status()]))
 
     def _status(self) -> Any:
-        values = {"published": self.published, "next_tick": self.next_tick,
-                  "ticks": self.n_ticks, "bad_stamps": self.bad_stamps,
-                  "clock_s": self.get_clock().now().nanoseconds * 1e-9}
+        values = {
+            "published": self.published,
+            "next_tick": self.next_tick,
+            "ticks": self.n_ticks,
+            "bad_stamps": self.bad_stamps,
+            "clock_s": self.get_clock().now().nanoseconds * 1e-9,
+        }
         level = convert.WARN if self.bad_stamps else convert.OK
         message = f"{self.published}/{self.n_ticks} references"
         return convert.diagnostic_status(NODE_NAME, values, level, message, hardware_id="sim")

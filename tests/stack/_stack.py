@@ -29,8 +29,9 @@ def domain_args(env: dict[str, str]) -> list[str]:
     return ["--domain-id", env["ROS_DOMAIN_ID"]]
 
 
-def wait_for(predicate: Callable[[], bool], timeout: float, what: str,
-             proc: subprocess.Popen | None = None) -> None:
+def wait_for(
+    predicate: Callable[[], bool], timeout: float, what: str, proc: subprocess.Popen | None = None
+) -> None:
     """Poll ``predicate`` until true; fail naming ``what`` (and a dead ``proc``)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -38,8 +39,9 @@ def wait_for(predicate: Callable[[], bool], timeout: float, what: str,
             return
         if proc is not None and proc.poll() is not None:
             out = proc.stdout.read() if proc.stdout else ""
-            raise AssertionError(f"process ended ({proc.returncode}) while waiting for {what}:"
-                                 f"\n{out}")
+            raise AssertionError(
+                f"process ended ({proc.returncode}) while waiting for {what}:\n{out}"
+            )
         time.sleep(0.05)
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
@@ -72,8 +74,9 @@ def diag_values(messages: list[tuple[int, Any]], name: str) -> list[dict[str, st
     for _, msg in messages:
         for status in msg.status:
             if status.name == name:
-                found.append({kv.key: kv.value for kv in status.values}
-                             | {"_message": status.message})
+                found.append(
+                    {kv.key: kv.value for kv in status.values} | {"_message": status.message}
+                )
     return found
 
 
@@ -97,8 +100,13 @@ def ros_context(env: dict[str, str], name: str) -> Iterator[tuple[Any, Any]]:
         rclpy.shutdown(context=ctx)
 
 
-def spin_until(executor: Any, predicate: Callable[[], bool], timeout: float, what: str,
-               proc: subprocess.Popen | None = None) -> None:
+def spin_until(
+    executor: Any,
+    predicate: Callable[[], bool],
+    timeout: float,
+    what: str,
+    proc: subprocess.Popen | None = None,
+) -> None:
     """Spin the test's executor until ``predicate``; fail naming ``what``."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -106,8 +114,7 @@ def spin_until(executor: Any, predicate: Callable[[], bool], timeout: float, wha
             return
         if proc is not None and proc.poll() is not None:
             out = proc.stdout.read() if proc.stdout else ""
-            raise AssertionError(f"node ended ({proc.returncode}) while waiting for {what}:"
-                                 f"\n{out}")
+            raise AssertionError(f"node ended ({proc.returncode}) while waiting for {what}:\n{out}")
         executor.spin_once(timeout_sec=0.05)
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 

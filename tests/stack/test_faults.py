@@ -23,16 +23,27 @@ DURATION = 120.0
 
 def _start(out: Path, env: dict[str, str]) -> subprocess.Popen:
     return subprocess.Popen(
-        launcher_cmd("example1", "--out", str(out), "--lockstep", "--duration", str(DURATION),
-                     "--no-plots", *domain_args(env)),
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        launcher_cmd(
+            "example1",
+            "--out",
+            str(out),
+            "--lockstep",
+            "--duration",
+            str(DURATION),
+            "--no-plots",
+            *domain_args(env),
+        ),
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
     )
 
 
 def _running(out: Path) -> bool:
-    """The plant has passed its start-up gate and ticks."""
+    """The plant has passed its start-up handshake (tick 0 answered) and ticks."""
     log = out / "logs" / "heli_plant.log"
-    return log.is_file() and "peers subscribed; starting" in log.read_text()
+    return log.is_file() and "answered" in log.read_text()
 
 
 def _check_recording(bag: Path) -> dict[str, int]:
@@ -52,8 +63,9 @@ def _check_recording(bag: Path) -> dict[str, int]:
 
 
 @pytest.mark.ros
-def test_killing_the_mpc_node_ends_the_launch_naming_it(tmp_path: Path,
-                                                        ros_env: dict[str, str]) -> None:
+def test_killing_the_mpc_node_ends_the_launch_naming_it(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
     out = tmp_path / "run"
     proc = _start(out, ros_env)
     try:
@@ -87,8 +99,9 @@ def test_killing_the_mpc_node_ends_the_launch_naming_it(tmp_path: Path,
 
 
 @pytest.mark.ros
-def test_sigint_to_the_launcher_leaves_a_complete_recording(tmp_path: Path,
-                                                            ros_env: dict[str, str]) -> None:
+def test_sigint_to_the_launcher_leaves_a_complete_recording(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
     out = tmp_path / "run"
     proc = _start(out, ros_env)
     try:

@@ -19,22 +19,40 @@ pytest.importorskip("rclpy")
 pytest.importorskip("rosbags")
 
 DURATION = 3.0
-TOPICS = {"/clock", "/heli/state", "/heli/measurement", "/heli/reference", "/heli/command",
-          "/diagnostics"}
+TOPICS = {
+    "/clock",
+    "/heli/state",
+    "/heli/measurement",
+    "/heli/reference",
+    "/heli/command",
+    "/diagnostics",
+}
 
 
 @pytest.mark.ros
-def test_lockstep_run_reproduces_study_and_recording(tmp_path: Path,
-                                                     ros_env: dict[str, str]) -> None:
+def test_lockstep_run_reproduces_study_and_recording(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
     from heli_mpc_node.scenario import load_scenario
     from heli_mpc_node.study import run_study
     from heli_msgs_py.scenario_io import apply_overrides
 
     out = tmp_path / "run"
     proc = subprocess.run(
-        launcher_cmd("example1", "--out", str(out), "--lockstep", "--duration", str(DURATION),
-                     "--no-plots", *domain_args(ros_env)),
-        env=ros_env, capture_output=True, text=True, timeout=120,
+        launcher_cmd(
+            "example1",
+            "--out",
+            str(out),
+            "--lockstep",
+            "--duration",
+            str(DURATION),
+            "--no-plots",
+            *domain_args(ros_env),
+        ),
+        env=ros_env,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "scenario complete" in proc.stdout
@@ -49,8 +67,12 @@ def test_lockstep_run_reproduces_study_and_recording(tmp_path: Path,
     expected_ns = np.array([round(k * scenario.dt * 1e9) for k in range(n)], dtype=np.int64)
 
     arrays = {}
-    for topic, key in (("/heli/state", "state"), ("/heli/measurement", "measurement"),
-                       ("/heli/command", "command"), ("/heli/reference", "reference")):
+    for topic, key in (
+        ("/heli/state", "state"),
+        ("/heli/measurement", "measurement"),
+        ("/heli/command", "command"),
+        ("/heli/reference", "reference"),
+    ):
         stamps, values = joint_array(bag[topic])
         assert len(stamps) == n, f"{topic}: {len(stamps)} messages for {n} ticks"
         assert np.all(np.diff(stamps) > 0), f"{topic}: stamps not strictly increasing"

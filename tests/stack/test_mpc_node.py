@@ -30,16 +30,20 @@ class FakePlant:
         from heli_msgs_py import topics
 
         self.node = node
-        self.pub_meas = node.create_publisher(JointState, topics.MEASUREMENT,
-                                              profile(topics.MEASUREMENT))
-        self.pub_ref = node.create_publisher(JointState, topics.REFERENCE,
-                                             profile(topics.REFERENCE))
+        self.pub_meas = node.create_publisher(
+            JointState, topics.MEASUREMENT, profile(topics.MEASUREMENT)
+        )
+        self.pub_ref = node.create_publisher(
+            JointState, topics.REFERENCE, profile(topics.REFERENCE)
+        )
         self.commands: dict[int, np.ndarray] = {}
         self.diags: list[dict[str, str]] = []
-        node.create_subscription(JointState, topics.COMMAND, self._on_command,
-                                 profile(topics.COMMAND))
-        node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diag,
-                                 profile(topics.DIAGNOSTICS))
+        node.create_subscription(
+            JointState, topics.COMMAND, self._on_command, profile(topics.COMMAND)
+        )
+        node.create_subscription(
+            DiagnosticArray, topics.DIAGNOSTICS, self._on_diag, profile(topics.DIAGNOSTICS)
+        )
 
     def _on_command(self, msg: Any) -> None:
         ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
@@ -48,19 +52,24 @@ class FakePlant:
     def _on_diag(self, msg: Any) -> None:
         for s in msg.status:
             if s.name == "heli_mpc":
-                self.diags.append({kv.key: kv.value for kv in s.values}
-                                  | {"_message": s.message, "_level": s.level})
+                self.diags.append(
+                    {kv.key: kv.value for kv in s.values}
+                    | {"_message": s.message, "_level": s.level}
+                )
 
     def connected(self) -> bool:
-        return (self.pub_meas.get_subscription_count() >= 1
-                and self.pub_ref.get_subscription_count() >= 1
-                and self.node.count_publishers("/heli/command") >= 1)
+        return (
+            self.pub_meas.get_subscription_count() >= 1
+            and self.pub_ref.get_subscription_count() >= 1
+            and self.node.count_publishers("/heli/command") >= 1
+        )
 
     def reference(self, k: int, r: Any = (-0.2, 0.0, 0.0)) -> None:
         from heli_msgs_py import convert
 
-        self.pub_ref.publish(convert.reference_msg(np.asarray(r), convert.ns_to_stamp(
-            _stamp_ns(k))))
+        self.pub_ref.publish(
+            convert.reference_msg(np.asarray(r), convert.ns_to_stamp(_stamp_ns(k)))
+        )
 
     def measurement(self, k: int, z: Any, names: Any = None) -> None:
         from heli_plant_node.states import MEASURED
@@ -77,9 +86,17 @@ class FakePlant:
 
 def _start_mpc(env: dict[str, str], *args: str) -> subprocess.Popen:
     return subprocess.Popen(
-        [str(BIN / "heli_mpc_node"), "--ros-args", "--params-file",
-         str(NODE_CONFIG / "mpc.yaml"), *args],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        [
+            str(BIN / "heli_mpc_node"),
+            "--ros-args",
+            "--params-file",
+            str(NODE_CONFIG / "mpc.yaml"),
+            *args,
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
     )
 
 
@@ -150,8 +167,13 @@ def test_weight_changes_are_validated_and_applied(ros_env: dict[str, str]) -> No
             fp = FakePlant(node)
             setter = node.create_client(SetParameters, "/heli_mpc/set_parameters")
             getter = node.create_client(GetParameters, "/heli_mpc/get_parameters")
-            spin_until(ex, lambda: fp.connected() and setter.service_is_ready()
-                       and getter.service_is_ready(), 60, "the MPC node", mpc)
+            spin_until(
+                ex,
+                lambda: fp.connected() and setter.service_is_ready() and getter.service_is_ready(),
+                60,
+                "the MPC node",
+                mpc,
+            )
 
             def call(client: Any, request: Any) -> Any:
                 future = client.call_async(request)

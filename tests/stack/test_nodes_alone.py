@@ -18,16 +18,28 @@ def _node(exe: str, config: str, env: dict[str, str], *params: str) -> subproces
     args = [a for p in params for a in ("-p", p)]
     return subprocess.Popen(
         [str(BIN / exe), "--ros-args", "--params-file", str(NODE_CONFIG / config), *args],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
     )
 
 
 @pytest.mark.ros
-def test_plant_alone_in_real_time_misses_every_deadline(tmp_path: Path,
-                                                         ros_env: dict[str, str]) -> None:
+def test_plant_alone_in_real_time_misses_every_deadline(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
     stats_file = tmp_path / "stats.json"
-    proc = _node("heli_plant_node", "plant.yaml", ros_env, "mode:=realtime", "rate:=4.0",
-                 "duration:=1.0", "wait_for_peers:=false", f"stats_file:={stats_file}")
+    proc = _node(
+        "heli_plant_node",
+        "plant.yaml",
+        ros_env,
+        "mode:=realtime",
+        "rate:=4.0",
+        "duration:=1.0",
+        "wait_for_peers:=false",
+        f"stats_file:={stats_file}",
+    )
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 0, out
     stats = json.loads(stats_file.read_text())
@@ -40,8 +52,9 @@ def test_plant_alone_in_real_time_misses_every_deadline(tmp_path: Path,
 
 @pytest.mark.ros
 def test_plant_alone_in_lockstep_waits_for_its_command(ros_env: dict[str, str]) -> None:
-    proc = _node("heli_plant_node", "plant.yaml", ros_env, "wait_for_peers:=false",
-                 "command_timeout_s:=1.0")
+    proc = _node(
+        "heli_plant_node", "plant.yaml", ros_env, "wait_for_peers:=false", "command_timeout_s:=1.0"
+    )
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 3, out
     assert "no command stamped t=0.000000 s (tick 0) within 1.0 s" in out
@@ -65,15 +78,24 @@ def test_reference_alone_answers_on_simulated_time(ros_env: dict[str, str]) -> N
     try:
         with ros_context(ros_env, "ref_listener") as (node, ex):
             node.create_subscription(
-                JointState, topics.REFERENCE,
-                lambda m: got.__setitem__(convert.parse_reference(m).stamp_ns,
-                                          convert.parse_reference(m).values),
-                profile(topics.REFERENCE))
-            pub = node.create_publisher(JointState, topics.MEASUREMENT,
-                                        profile(topics.MEASUREMENT))
-            spin_until(ex, lambda: pub.get_subscription_count() >= 1
-                       and node.count_publishers(topics.REFERENCE) >= 1, 60,
-                       "the reference node", proc)
+                JointState,
+                topics.REFERENCE,
+                lambda m: got.__setitem__(
+                    convert.parse_reference(m).stamp_ns, convert.parse_reference(m).values
+                ),
+                profile(topics.REFERENCE),
+            )
+            pub = node.create_publisher(JointState, topics.MEASUREMENT, profile(topics.MEASUREMENT))
+            spin_until(
+                ex,
+                lambda: (
+                    pub.get_subscription_count() >= 1
+                    and node.count_publishers(topics.REFERENCE) >= 1
+                ),
+                60,
+                "the reference node",
+                proc,
+            )
             spin_until(ex, lambda: len(got) >= 1, 20, "r(t_0), published unasked", proc)
             # a measurement at tick k makes r(t_{k+1}) due (one tick ahead); go past the
             # first step of example 2 (2.3 s)
@@ -97,14 +119,16 @@ def test_reference_alone_answers_on_simulated_time(ros_env: dict[str, str]) -> N
 def test_mpc_alone_takes_parameters_from_the_command_line(ros_env: dict[str, str]) -> None:
     from rcl_interfaces.srv import GetParameters
 
-    proc = _node("heli_mpc_node", "mpc.yaml", ros_env, "Q:=[2.0, 1.0, 1.0]",
-                 "wait_for_peers:=false")
+    proc = _node(
+        "heli_mpc_node", "mpc.yaml", ros_env, "Q:=[2.0, 1.0, 1.0]", "wait_for_peers:=false"
+    )
     try:
         with ros_context(ros_env, "asker") as (node, ex):
             client = node.create_client(GetParameters, "/heli_mpc/get_parameters")
             spin_until(ex, client.service_is_ready, 60, "the MPC node", proc)
-            future = client.call_async(GetParameters.Request(names=["Q", "use_sim_time",
-                                                                    "scenario"]))
+            future = client.call_async(
+                GetParameters.Request(names=["Q", "use_sim_time", "scenario"])
+            )
             spin_until(ex, future.done, 10, "the reply", proc)
             q, sim, scen = future.result().values
     finally:

@@ -24,9 +24,21 @@ pytest.importorskip("rosbags")
 def test_real_time_launch_counts_every_tick(tmp_path: Path, ros_env: dict[str, str]) -> None:
     out = tmp_path / "rt"
     proc = subprocess.run(
-        launcher_cmd("example1", "--out", str(out), "--rate", "4", "--duration", "2.0",
-                     "--no-plots", *domain_args(ros_env)),
-        env=ros_env, capture_output=True, text=True, timeout=120,
+        launcher_cmd(
+            "example1",
+            "--out",
+            str(out),
+            "--rate",
+            "4",
+            "--duration",
+            "2.0",
+            "--no-plots",
+            *domain_args(ros_env),
+        ),
+        env=ros_env,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "real time x4" in proc.stdout

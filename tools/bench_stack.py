@@ -51,6 +51,12 @@ def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> 
     stats["reason"] = result.reason
     stats["launch_wall_s"] = time.monotonic() - t0
     stats["recorded_messages"] = result.summary.get("messages")
+    topics = result.summary.get("topics", {})
+    per_tick = ("/clock", "/heli/state", "/heli/measurement", "/heli/reference", "/heli/command")
+    stats["per_tick_topics_complete"] = bool(topics) and all(
+        topics.get(t) == stats.get("ticks") for t in per_tick
+    )
+    stats["recorded_diagnostics"] = topics.get("/diagnostics")
     return stats
 
 
@@ -99,7 +105,9 @@ def main(argv: list[str] | None = None) -> int:
             f"missed deadlines {s['missed_deadlines']}; measurement-to-command latency median "
             f"{s['latency_median_s'] * 1e3:.3f} ms, p99 {s['latency_p99_s'] * 1e3:.3f} ms, "
             f"max {s['latency_max_s'] * 1e3:.3f} ms ({goal}); "
-            f"{s['recorded_messages']} messages recorded"
+            f"{s['recorded_messages']} messages recorded, one per tick on every per-tick topic: "
+            f"{'yes' if s['per_tick_topics_complete'] else 'NO'}, "
+            f"{s['recorded_diagnostics']} diagnostics"
         )
     print(f"runs kept in {out}")
     return 0

@@ -233,8 +233,9 @@ class PlantNode(HeliNode):
         self.awaiting = False
         self.k += 1
         if self.k == 1:
+            how = "answered" if self.command is not None else "not answered (deadline missed)"
             self.get_logger().info(
-                f"tick 0 answered {time.monotonic() - self.gate_opened_wall:.3f} s after "
+                f"tick 0 {how} {time.monotonic() - self.gate_opened_wall:.3f} s after "
                 "start-up; running"
             )
         if self.k >= self.n_ticks:

@@ -43,7 +43,7 @@ def _start(out: Path, env: dict[str, str]) -> subprocess.Popen:
 def _running(out: Path) -> bool:
     """The plant has passed its start-up handshake (tick 0 answered) and ticks."""
     log = out / "logs" / "heli_plant.log"
-    return log.is_file() and "answered" in log.read_text()
+    return log.is_file() and "tick 0 answered" in log.read_text()
 
 
 def _check_recording(bag: Path) -> dict[str, int]:

@@ -3,7 +3,7 @@
 <package format="3">
   <name>heli_msgs_py</name>
   <version>0.1.0</version>
-  <description>Message conventions (topics, QoS, numpy<->message conversion, validation), recorder, launcher and MCAP tools of the helicopter MPC stack</description>
+  <description>Message conventions (topics, QoS, numpy to message conversion, validation), recorder, launcher and MCAP tools of the helicopter MPC stack</description>
   <maintainer email="dev@heli-mpc.invalid">heli-mpc developers</maintainer>
   <license>Apache-2.0</license>
 

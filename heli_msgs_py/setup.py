@@ -15,7 +15,7 @@ setup(
     install_requires=["setuptools"],
     zip_safe=True,
     description=(
-        "Message conventions (topics, QoS, numpy<->message conversion, validation), recorder, launcher and MCAP tools of the helicopter MPC stack"
+        "Message conventions (topics, QoS, numpy to message conversion, validation), recorder, launcher and MCAP tools of the helicopter MPC stack"
     ),
     license="Apache-2.0",
     entry_points={

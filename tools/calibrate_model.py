@@ -39,8 +39,8 @@ import time
 import numpy as np
 import yaml
 from heli_plant_node.errors import ModelError
+from heli_plant_node.paper_data import paper_file
 from heli_plant_node.params import load_helicopter, resolve_config_path
-from heli_plant_node.targets import paper_file
 from scipy.optimize import least_squares
 
 from heli_plant_node import trim as trim_mod
@@ -148,8 +148,8 @@ B_ROWS = ((12, 1), (14, 2), (20, 1), (22, 2), (28, 1), (30, 2), (36, 1), (38, 2)
 
 def fit_segments(base) -> tuple[dict, np.ndarray]:
     """Stage 1: segment fractions from the hover appendix B_p (frozen inflow)."""
+    from heli_plant_node.paper_data import appendix_b
     from heli_plant_node.states import nondimensional_scale
-    from heli_plant_node.targets import appendix_b
 
     from heli_plant_node import model
 

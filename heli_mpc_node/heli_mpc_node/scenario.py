@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 import yaml
+from heli_plant_node.config_paths import config_dir
 from heli_plant_node.states import INPUT_NAMES, MEASURED, N_MEASURED, N_STATES, STATE_NAMES
 
 from .settings import (
@@ -40,7 +41,6 @@ from .settings import (
     MPCSettings,
 )
 
-SCENARIO_DIR = Path(__file__).resolve().parents[2] / "config" / "scenarios"
 PLANT_KINDS = ("linear", "nonlinear")
 
 #: noise groups -> state names
@@ -298,14 +298,14 @@ def resolve_scenario_path(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
     if p.suffix in (".yaml", ".yml") or p.exists():
         return p
-    return SCENARIO_DIR / f"{name_or_path}.yaml"
+    return config_dir("scenarios") / f"{name_or_path}.yaml"
 
 
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load and validate a scenario by name ("example1".."example6") or path."""
     path = resolve_scenario_path(name_or_path)
     if not path.is_file():
-        known = sorted(q.stem for q in SCENARIO_DIR.glob("*.yaml"))
+        known = sorted(q.stem for q in config_dir("scenarios").glob("*.yaml"))
         raise ScenarioError(f"scenario {str(name_or_path)!r}: no file {path} (known: {known})")
     try:
         data = yaml.safe_load(path.read_text())

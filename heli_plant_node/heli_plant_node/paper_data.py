@@ -1,6 +1,7 @@
 """The numbers the paper prints (eq. 25 trims, Table 1 modes, appendix B_p, MPC examples).
 
-Copied verbatim into config/paper/ so that validation and tests work from a plain clone.
+Copied verbatim from the paper's validation_targets.yaml and appendix_B_matrices.yaml into
+config/paper/, so validation and tests work from a plain clone or an installed package.
 """
 
 from __future__ import annotations
@@ -12,26 +13,42 @@ from typing import Any
 import numpy as np
 import yaml
 
-#: The repository's config/ directory (the package is installed editable from the checkout).
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
-PAPER_DIR = CONFIG_DIR / "paper"
+from .config_paths import config_dir
+from .errors import ModelError
+
+
+def paper_file(name: str) -> Path:
+    """Path of one of the paper's data files (config/paper/NAME)."""
+    return config_dir("paper") / name
 
 
 @cache
+def _load(name: str) -> dict[str, Any]:
+    path = paper_file(name)
+    if not path.is_file():
+        raise ModelError(f"paper data {name!r} not found at {path}")
+    return yaml.safe_load(path.read_text())
+
+
 def validation_targets() -> dict[str, Any]:
-    """config/paper/validation_targets.yaml as a dict."""
-    return yaml.safe_load((PAPER_DIR / "validation_targets.yaml").read_text())
+    """validation_targets.yaml as a dict: eq. 25 trims, Table 1 modes, the MPC examples."""
+    return _load("validation_targets.yaml")
 
 
-def appendix_B(condition: str) -> np.ndarray:
+def appendix_b(condition: str) -> np.ndarray:
     """The appendix B_p (nondimensional, 41 x 4) for "hover_1kt" or "level_40kt".
 
     The paper prints 42 rows for 41 states; rows 7-11 (1-based) are all zero and one of them is
     spurious. Dropping row 7 (index 6) puts every non-zero rotor row on a rate state
     (beta_0_dot, beta_c_dot, ...), where the controls enter the second-order blade equations.
     """
-    data = yaml.safe_load((PAPER_DIR / "appendix_B_matrices.yaml").read_text())
-    rows = np.array(data[condition], dtype=float)
+    rows = np.array(_load("appendix_B_matrices.yaml")[condition], dtype=float)
     if rows.shape != (42, 4) or np.any(rows[6:11] != 0.0):
-        raise ValueError(f"appendix B_p {condition}: unexpected layout {rows.shape}")
+        raise ModelError(f"appendix B_p {condition}: unexpected layout {rows.shape}")
     return np.delete(rows, 6, axis=0)
+
+
+def eq25_trim(condition: str) -> dict[str, float]:
+    """The eq. 25 trim as name -> value ("hover" or "level_80kt")."""
+    t = validation_targets()
+    return dict(zip(t["trim_unknowns"], t["trims"][condition], strict=True))

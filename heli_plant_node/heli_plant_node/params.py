@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,15 +16,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from .config_paths import ConfigDirError, config_dir
 from .errors import ConfigError
 
-#: Where the named configurations live: $HELI_CONFIG_DIR if set, else repo/config/helicopter
-#: (an editable install; a non-editable install needs the YAMLs shipped, see the report).
-CONFIG_DIR = Path(
-    os.environ.get(
-        "HELI_CONFIG_DIR", str(Path(__file__).resolve().parents[2] / "config" / "helicopter")
-    )
-)
 NAMED_CONFIGS = {"paper": "puma_paper.yaml", "padfield": "puma_padfield.yaml"}
 
 # sign rule per field: "pos" (> 0), "nonneg" (>= 0), "any" (signed, finite)
@@ -258,11 +251,14 @@ def resolve_config_path(name_or_path: str | Path) -> Path:
     """'paper' / 'padfield' -> the YAML in config/helicopter; otherwise a file path."""
     key = str(name_or_path)
     if key in NAMED_CONFIGS:
-        path = CONFIG_DIR / NAMED_CONFIGS[key]
+        try:
+            path = config_dir("helicopter") / NAMED_CONFIGS[key]
+        except ConfigDirError as exc:
+            raise ConfigError(f"helicopter config {key!r}: {exc}") from None
         if not path.is_file():
             raise ConfigError(
-                f"helicopter config {key!r}: {path} not found; set HELI_CONFIG_DIR to the "
-                "directory holding puma_paper.yaml / puma_padfield.yaml"
+                f"helicopter config {key!r}: {path} not found; set HELI_CONFIG_DIR to a "
+                "directory laid out like the repository's config/"
             )
         return path
     path = Path(key)

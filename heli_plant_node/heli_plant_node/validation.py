@@ -19,9 +19,9 @@ from scipy.optimize import linear_sum_assignment
 
 from .linear_model import LinearModel
 from .linearize import linearize
+from .paper_data import appendix_b, validation_targets
 from .params import HelicopterParams, load_helicopter
 from .states import STATE_NAMES, nondimensional_scale
-from .targets import appendix_b, validation_targets
 from .trim import TrimResult, trim
 
 #: the eq. 25 entries checked at 0.01 rad, and those at 5 %

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from heli_plant_node.discretize import zoh
 from heli_plant_node.linear_model import LinearModel
-from heli_plant_node.paper_data import appendix_B, validation_targets
+from heli_plant_node.paper_data import appendix_b, validation_targets
 from heli_plant_node.plant import LinearPlant, NoiseSettings, PlantHarness
 from heli_plant_node.states import STATE_NAMES, index, nondimensional_scale
 from scipy.integrate import solve_ivp
@@ -61,8 +61,8 @@ def test_harness_is_deterministic_by_seed() -> None:
         NoiseSettings(0.0, -1.0)
 
 
-def test_appendix_B_rows_land_on_rate_states() -> None:
-    B = appendix_B("hover_1kt")
+def test_appendix_b_rows_land_on_rate_states() -> None:
+    B = appendix_b("hover_1kt")
     assert B.shape == (41, 4)
     # Controls enter the rotor equations on the rate rows only (second-order blade equations).
     assert np.all(B[9::2] == 0.0)

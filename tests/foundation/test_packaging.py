@@ -42,11 +42,12 @@ def test_colcon_builds_all_four_and_ros2_run_finds_executables(tmp_path: Path) -
     if not colcon.exists():
         pytest.skip("colcon-common-extensions not installed (test extra)")
     ws = tmp_path / "ws"
-    src = ws / "src"
-    src.mkdir(parents=True)
-    for pkg in PACKAGES:
-        ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", "build")
-        shutil.copytree(ROOT / pkg, src / pkg, ignore=ignore)
+    src = ws / "src" / "heli"
+    # The whole checkout goes into the workspace, as a user would clone it into src/.
+    ignore = shutil.ignore_patterns(
+        ".venv", ".git", "runs", "build", "install", "log", "__pycache__", "*.egg-info"
+    )
+    shutil.copytree(ROOT, src, ignore=ignore)
     env = dict(os.environ)
     env["PATH"] = f"{Path(sys.executable).parent}:{env.get('PATH', '')}"
     proc = subprocess.run(
@@ -77,3 +78,24 @@ def test_colcon_builds_all_four_and_ros2_run_finds_executables(tmp_path: Path) -
     assert len(paths) == len(args)
     for pkg in PACKAGES:
         assert any(f"/install/{pkg}/lib/{pkg}/" in p for p in paths)
+    # The configuration ships in the plant package's share directory and is found through the
+    # ament prefix path by the installed (not the editable) modules.
+    share = install / "heli_plant_node" / "share" / "heli_plant_node" / "config"
+    for sub in ("helicopter", "scenarios", "nodes", "paper"):
+        assert list((share / sub).glob("*.yaml")), f"config/{sub} not installed"
+    site = sorted(install.glob("heli_*/lib/python3*/site-packages"))
+    env["PYTHONPATH"] = os.pathsep.join(str(p) for p in site)
+    probe = (
+        "import heli_plant_node, heli_mpc_node\n"
+        "from heli_plant_node.params import load_helicopter\n"
+        "from heli_mpc_node.scenario import load_scenario\n"
+        "print(heli_plant_node.__file__)\n"
+        "print(load_helicopter('paper').mass, load_scenario('example1').name)\n"
+    )
+    loaded = subprocess.run(
+        [sys.executable, "-c", probe], env=env, cwd=tmp_path, capture_output=True, text=True
+    )
+    assert loaded.returncode == 0, loaded.stderr
+    where, values = loaded.stdout.splitlines()[:2]
+    assert str(install) in where, "the installed package, not the checkout, must be imported"
+    assert values.split()[1] == "example1"

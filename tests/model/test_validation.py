@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from heli_plant_node.paper_data import eq25_trim
 from heli_plant_node.params import load_helicopter
-from heli_plant_node.targets import eq25_trim
 from heli_plant_node.validation import b_comparison, mode_comparison
 
 from heli_plant_node import trim
@@ -23,7 +23,7 @@ def params():
 
 def _ours(params, cond):
     res = trim.trim(params, cond)
-    from heli_plant_node.targets import validation_targets
+    from heli_plant_node.paper_data import validation_targets
 
     return dict(zip(validation_targets()["trim_unknowns"], res.eq24_vector()))
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from heli_plant_node.linear_model import LinearModel
-from heli_plant_node.paper_data import appendix_B
+from heli_plant_node.paper_data import appendix_b
 from heli_plant_node.states import index
 
 OMEGA, RADIUS = 27.0, 7.5
@@ -52,7 +52,7 @@ def standin_model(mass_scale: float = 1.0, condition: str = "hover_1kt") -> Line
     A[i("beta_c_dot"), i("q")] = 1.0
     A[i("beta_s_dot"), i("p")] = 1.0
     A[i("r"), i("zeta_0_dot")] = 0.002 * k
-    B = appendix_B(condition).copy()
+    B = appendix_b(condition).copy()
     B[:6] *= k
     x_trim = np.zeros(41)
     x_trim[i("phi")], x_trim[i("theta")] = -0.0057, 0.0238

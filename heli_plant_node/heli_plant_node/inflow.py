@@ -8,21 +8,50 @@ lambda_c = K lambda_0 tan(chi / 2), K = 15 pi / 23 as printed or 15 pi / 32 (Pit
 lambda_s = 0.  The local downwash is lambda_0 + lambda_c (r / R) cos(psi) with r from the hub
 centre and psi from the tail, i.e. more downwash over the rear of the disc in forward flight.
 
-The three equations are algebraic: the model eliminates them by an inner Newton solve on lambda_0
-at every evaluation (model.py), so the state stays the 41 of eq. 38.
+Wake angle outside the normal working state.  Pitt-Peters' lambda_c is derived for a wake leaving
+the disc downwards, 0 <= chi <= pi/2.  When the denominator d = s_w w + lambda_0 is negative (the
+wake blown up through the disc: a windmill-brake state, or a fast climb with the printed sign
+s_w = +1) eq. 10 with atan2 gives chi -> pi and tan(chi/2) -> infinity, i.e. an unbounded lambda_c
+(the nonlinear study of example 1 reached d < 0 in a 8.6 m/s climb and the momentum equation had
+no root).  We measure chi from whichever disc axis the wake leaves along: chi = atan2(u, |d|), so
+|chi| <= pi/2 and |lambda_c| <= K |lambda_0|, identical to eq. 10 whenever d >= 0 (every trim).
+
+The three equations are algebraic: the model eliminates them by an inner solve on lambda_0 at
+every evaluation (model.py, :func:`solve_momentum`), so the state stays the 41 of eq. 38.
+
+Existence and the branch chosen.  With the blade-element thrust T(lambda_0) (it decreases with
+lambda_0, or at most grows slowly, since lambda_c is bounded) the residual
+f = T / (2 rho A) - lambda_0 sqrt(u^2 + v^2 + (lambda_0 - w)^2) tends to +infinity as
+lambda_0 -> -infinity and to -infinity as lambda_0 -> +infinity, so a root exists for any thrust
+sign (negative thrust gives an upwash, lambda_0 < 0).  The solve starts from the previous value
+(the plant warm-starts with the last lambda_0, trim and linearisation from the hover momentum
+value), brackets the root nearest to it by expanding steps, then refines by secant steps kept
+inside the bracket with bisection as the fallback, so it always converges (to 1e-12 relative).
+Where eq. 11 has several roots -- only in steep descent, u^2 + v^2 < w^2 / 8 and
+0 < lambda_0 < w, the vortex-ring state where momentum theory itself is invalid -- this follows
+the branch continuous with hover (normal working state) until it folds, then jumps to the
+windmill branch.  Momentum theory is not a model of the vortex ring state (Padfield 2007,
+sec. 3.2.1; Johnson 1980): results there are qualitative only.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
+from .errors import ModelError
 from .params import HelicopterParams
+
+#: relative convergence tolerance on lambda_0 (as before: 1e-12 (1 + |lambda_0|))
+TOL = 1e-12
+MAX_ITER = 200
 
 
 def wake_skew(params: HelicopterParams, vel_shaft: np.ndarray, lambda0: np.ndarray) -> tuple:
-    """(chi, lambda_c) for lambda0 (K,), eq. 10; vel_shaft (3,) or per case (K, 3)."""
+    """(chi, lambda_c) for lambda0 (K,), eq. 10 (module docstring: |chi| <= pi/2)."""
     u, w = vel_shaft[..., 0], vel_shaft[..., 2]
-    chi = np.arctan2(u, params.wake_skew_w_sign * w + lambda0)
+    chi = np.arctan2(u, np.abs(params.wake_skew_w_sign * w + lambda0))
     return chi, params.wake_skew_gain * lambda0 * np.tan(0.5 * chi)
 
 
@@ -34,15 +63,95 @@ def momentum_residual(params: HelicopterParams, vel_shaft: np.ndarray, lambda0, 
     )
 
 
-def momentum_lambda0(params: HelicopterParams, vel_shaft: np.ndarray, thrust: float) -> float:
-    """lambda_0 for a given thrust (eq. 11 alone), by Newton; used as the initial guess."""
-    lam = np.sqrt(max(thrust, 1.0) / (2.0 * params.air_density * params.disc_area))
-    for _ in range(50):
-        f = momentum_residual(params, vel_shaft, lam, thrust)
-        h = 1e-6 * max(1.0, lam)
-        df = (momentum_residual(params, vel_shaft, lam + h, thrust) - f) / h
-        step = f / df
-        lam -= step
-        if abs(step) < 1e-13 * max(1.0, abs(lam)):
+def solve_momentum(
+    residual: Callable[[np.ndarray], np.ndarray], guess: np.ndarray
+) -> tuple[np.ndarray, int]:
+    """Roots of the residual f(lambda_0), positive below and negative above the root.
+
+    Vectorised over cases.  Phase 1 (no sign change seen yet): secant steps from ``guess``,
+    limited to +-0.5 (|lambda_0| + 1) and forced towards the side where the root must lie, the
+    limit doubling on every full-length step, until the root is bracketed.  Phase 2: Illinois
+    (modified regula falsi) on the bracket, which never leaves it and converges superlinearly.
+    Returns (lambda_0, iterations); raises ModelError if the residual is not finite (a state
+    outside the model's domain).
+    """
+    x = np.array(guess, dtype=float).reshape(-1)
+    n = x.size
+    f = _finite(residual(x), x)
+    x_prev = x * (1.0 + 1e-3) + 1e-3  # secant partner (as the previous solver)
+    f_prev = _finite(residual(x_prev), x_prev)
+    lo, flo = np.full(n, -np.inf), np.zeros(n)  # f(lo) > 0
+    hi, fhi = np.full(n, np.inf), np.zeros(n)  # f(hi) < 0
+    for xs, fs in ((x_prev, f_prev), (x, f)):
+        _tighten(xs, fs, lo, flo, hi, fhi)
+    side = np.zeros(n)  # Illinois: +1 if lo moved last, -1 if hi moved last
+    expand = 0.5 * (np.abs(x) + 1.0)
+    active = f != 0.0
+    it = 0
+    for it in range(1, MAX_ITER + 1):  # noqa: B007 (it is reported)
+        if not active.any():
             break
-    return float(lam)
+        both = np.isfinite(lo) & np.isfinite(hi)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            sec = x - f * (x - x_prev) / (f - f_prev)
+            falsi = hi - fhi * (hi - lo) / (fhi - flo)
+        # phase 1: limited secant towards the open side
+        towards = np.where(np.isfinite(lo), 1.0, -1.0)  # only lo (f > 0) known: root above
+        step = np.clip(sec - x, -expand, expand)
+        wrong = ~np.isfinite(step) | (np.sign(step) != towards)
+        step = np.where(wrong, towards * expand, step)
+        expand = np.where(np.abs(step) >= expand, 2.0 * expand, expand)
+        # phase 2: Illinois inside the bracket (bisection if rounding put it outside)
+        inside = (falsi > lo) & (falsi < hi)
+        two = np.where(inside, falsi, 0.5 * (lo + hi))
+        new = np.where(active, np.where(both, two, x + step), x)
+        f_new = _finite(residual(new), new)
+        tol = TOL * (1.0 + np.abs(new))
+        done = (np.abs(new - x) < tol) | (f_new == 0.0)
+        # Illinois: halve the retained end's residual when the same end is kept twice
+        moved_lo = both & active & (f_new > 0.0)
+        moved_hi = both & active & (f_new < 0.0)
+        fhi = np.where(moved_lo & (side > 0), 0.5 * fhi, fhi)
+        flo = np.where(moved_hi & (side < 0), 0.5 * flo, flo)
+        side = np.where(moved_lo, 1.0, np.where(moved_hi, -1.0, side))
+        x_prev = np.where(active, x, x_prev)
+        f_prev = np.where(active, f, f_prev)
+        x = new
+        f = np.where(active, f_new, f)
+        _tighten(np.where(active, x, np.nan), f, lo, flo, hi, fhi)
+        done |= np.isfinite(lo) & np.isfinite(hi) & (hi - lo < tol)
+        active &= ~done
+    else:
+        raise ModelError(
+            f"inflow: the momentum equation (eq. 11) did not converge in {MAX_ITER} iterations "
+            f"(lambda_0 {x[active]})"
+        )
+    return x, it
+
+
+def _tighten(x, f, lo, flo, hi, fhi) -> None:
+    """Move the bracket ends in place to the new points (NaN x: no change)."""
+    pos = (f > 0.0) & (x > lo)
+    neg = (f < 0.0) & (x < hi)
+    lo[pos], flo[pos] = x[pos], f[pos]
+    hi[neg], fhi[neg] = x[neg], f[neg]
+
+
+def _finite(f: np.ndarray, x: np.ndarray) -> np.ndarray:
+    if not np.all(np.isfinite(f)):
+        raise ModelError(
+            "inflow: the momentum residual (eq. 11) is not finite at lambda_0 "
+            f"{x[~np.isfinite(f)]} m/s: the state is outside the model's domain (non-finite "
+            "velocities, rates or blade angles)"
+        )
+    return f
+
+
+def momentum_lambda0(params: HelicopterParams, vel_shaft: np.ndarray, thrust: float) -> float:
+    """lambda_0 for a given thrust (eq. 11 alone); used as the initial guess."""
+    vel = np.asarray(vel_shaft, dtype=float)
+    lam0 = np.sqrt(max(abs(thrust), 1.0) / (2.0 * params.air_density * params.disc_area))
+    lam, _ = solve_momentum(
+        lambda lam: momentum_residual(params, vel, lam, thrust), np.array([lam0])
+    )
+    return float(lam[0])

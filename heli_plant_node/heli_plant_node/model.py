@@ -13,7 +13,8 @@ lag spring and damper, bending springs and dampers).  The blade accelerations ar
 multiblade coordinates (eq. 9) by q'' = T q_mb'' + 2 Omega T' q_mb' + Omega^2 T'' q_mb (constant
 Omega); premultiplying the blade rows by T^T instead would give the same solution.
 
-The inflow (eqs. 10-11) is eliminated by an inner Newton solve on lambda_0 at each evaluation.
+The inflow (eqs. 10-11) is eliminated by an inner bracketed solve on lambda_0 at each evaluation
+(inflow.solve_momentum: always converges; branch and validity limits documented there).
 
 Two models:
 - :func:`derivatives` (x, u, psi): the periodic model at rotor azimuth psi (blade 1), SI, d/dt;
@@ -32,7 +33,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import inflow as inflow_mod
-from .errors import ConfigError, ModelError
+from .errors import ConfigError
 from .fuselage import fuselage_loads
 from .params import HelicopterParams
 from .rigid_body import cross, euler_rates, gravity_body, skew
@@ -139,7 +140,7 @@ def evaluate(
     kin = kinematics(params, geo, vel, w_b, q, qd, psi_i)
     ctx = AeroContext(params, geo, kin, Un)
 
-    # ---- inflow: inner secant solve on lambda_0 (eqs. 10-11), one per state when averaged
+    # ---- inflow: inner bracketed solve on lambda_0 (eqs. 10-11), one per state when averaged
     vel_s = X[:, 0:3] @ geo.c_bs  # shaft axes, per state (B, 3)
     vel_sn = Xn[:, 0:3] @ geo.c_bs
     rho_a2 = 2.0 * params.air_density * params.disc_area
@@ -165,26 +166,7 @@ def evaluate(
             g0 = inflow_mod.momentum_lambda0(params, vel_s[0], params.mass * params.gravity)
         else:
             g0 = float(lambda_guess)
-        lam = np.full(n_lam, g0)
-        lam_prev = lam * (1.0 + 1e-3) + 1e-3
-        res_prev, _ = residual(lam_prev)
-        active = np.ones(n_lam, dtype=bool)
-        for it in range(1, 60):  # noqa: B007 (it is reported)
-            res, _ = residual(lam)
-            denom = res - res_prev
-            ok = active & (denom != 0.0)
-            step = np.zeros(n_lam)
-            step[ok] = res[ok] * (lam[ok] - lam_prev[ok]) / denom[ok]
-            lim = 0.5 * (np.abs(lam) + 1.0)
-            lam_prev, res_prev = lam, res
-            lam = lam - np.clip(step, -lim, lim)
-            active &= ~(np.abs(step) < 1e-12 * (1.0 + np.abs(lam)))
-            if not active.any():
-                break
-        else:
-            raise ModelError(
-                f"inflow: the momentum equation (eq. 11) did not converge (lambda_0 {lam})"
-            )
+        lam, it = inflow_mod.solve_momentum(lambda lam: residual(lam)[0], np.full(n_lam, g0))
     _, (aero, chi, lamc, thrust) = residual(lam, full=True)
     lam_n = np.repeat(lam, K) if average else lam
     xdot, rotor_force, rotor_moment = _assemble(

@@ -6,6 +6,13 @@ Runge-Kutta steps of the periodic model :func:`model.evaluate` at the current ro
 stability bound |lambda h| < ~2.8 on the fastest rotor mode (flapwise bending, |lambda| about
 8.7 per rev in the fixed frame for the `paper` configuration) needs h < 0.32 rad, so the default is
 4 substeps (h = 0.25 rad); tests/model/test_simulate.py shows the 4th-order convergence.
+
+Domain.  After every substep the state is checked against the model's domain and a ModelError
+names what left it (never a silent NaN): non-finite values; |theta| >= 1.5 rad (the Euler-angle
+kinematics, Padfield eq. 3.44, are singular at +-pi/2); a multiblade flap, lag or bending angle
+beyond 1 rad (hinge angles far outside the blade-element assumptions); an airspeed beyond the tip
+speed Omega R (advance ratio > 1: reverse flow over most of the disc, which the strip theory does
+not treat).  The inflow solve itself always converges (inflow.solve_momentum).
 """
 
 from __future__ import annotations
@@ -15,7 +22,7 @@ import numpy as np
 from . import model
 from .errors import ModelError
 from .params import HelicopterParams
-from .states import N_INPUTS, N_STATES
+from .states import N_INPUTS, N_STATES, STATE_NAMES
 from .trim import TrimResult
 
 
@@ -86,9 +93,39 @@ class NonlinearPlant:
             k4 = self._f(x + h * k3, u, psi + dpsi)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             psi += dpsi
-        if not np.all(np.isfinite(x)):
-            raise ModelError("simulation diverged (non-finite state); reduce the input or substeps")
+            check_domain(self.params, x)
         self._x, self._psi = x, psi
 
     def perturb(self, w: np.ndarray) -> None:
         self._x = self._x + np.asarray(w, dtype=float)
+
+
+#: bounds of the model's domain (module docstring)
+MAX_PITCH_ATTITUDE = 1.5  # rad
+MAX_BLADE_ANGLE = 1.0  # rad, any multiblade position
+
+
+def check_domain(params: HelicopterParams, x: np.ndarray) -> None:
+    """Raise ModelError naming the first state that leaves the model's domain."""
+    if not np.all(np.isfinite(x)):
+        raise ModelError(
+            "simulation diverged (non-finite state); reduce the input or increase substeps"
+        )
+    if abs(x[7]) >= MAX_PITCH_ATTITUDE:
+        raise ModelError(
+            f"theta = {x[7]:.3f} rad: pitch attitude near +-90 deg, the Euler-angle kinematics "
+            "are singular"
+        )
+    blades = np.abs(x[9:N_STATES:2])
+    if blades.max() > MAX_BLADE_ANGLE:
+        name = STATE_NAMES[9 + 2 * int(blades.argmax())]
+        raise ModelError(
+            f"{name} = {x[9 + 2 * int(blades.argmax())]:.3f} rad: blade angle beyond "
+            f"{MAX_BLADE_ANGLE} rad, outside the blade-element model"
+        )
+    speed = float(np.linalg.norm(x[0:3]))
+    if speed > params.omega * params.radius:
+        raise ModelError(
+            f"airspeed {speed:.1f} m/s beyond the tip speed {params.omega * params.radius:.1f} "
+            "m/s (advance ratio > 1: reverse flow not modelled)"
+        )

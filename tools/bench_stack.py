@@ -99,15 +99,12 @@ def main(argv: list[str] | None = None) -> int:
         if s["exit_code"] != 0 or "ticks" not in s:
             print(f"{name}: FAILED ({s['reason']})")
             continue
+        from heli_plant_node.node import format_stats
+
         print(
-            f"{name:>8}: {s['ticks']} ticks, {s['sim_time_s']:.1f} s simulated in "
-            f"{s['wall_time_s']:.2f} s wall = {s['speed_x_realtime']:.2f}x real time; "
-            f"missed deadlines {s['missed_deadlines']}; measurement-to-command latency median "
-            f"{s['latency_median_s'] * 1e3:.3f} ms, p99 {s['latency_p99_s'] * 1e3:.3f} ms, "
-            f"max {s['latency_max_s'] * 1e3:.3f} ms ({goal}); "
-            f"{s['recorded_messages']} messages recorded, one per tick on every per-tick topic: "
-            f"{'yes' if s['per_tick_topics_complete'] else 'NO'}, "
-            f"{s['recorded_diagnostics']} diagnostics"
+            f"{name:>8}: {format_stats(s)}; {s['recorded_messages']} messages recorded, one per "
+            f"tick on every per-tick topic: {'yes' if s['per_tick_topics_complete'] else 'NO'}, "
+            f"{s['recorded_diagnostics']} diagnostics ({goal})"
         )
     print(f"runs kept in {out}")
     return 0

@@ -511,12 +511,9 @@ def format_summary(result: LaunchResult) -> str:
     if s and not s.get("ticks"):
         lines.append("plant: did not tick")
     elif s:
-        lines.append(
-            f"plant: {s['ticks']}/{s['ticks_planned']} ticks, {s['sim_time_s']:.3f} s simulated "
-            f"in {s['wall_time_s']:.3f} s wall ({s['speed_x_realtime']:.1f}x real time), "
-            f"{s['missed_deadlines']} missed deadlines, measurement-to-command latency median "
-            f"{s['latency_median_s'] * 1e3:.3f} ms, p99 {s['latency_p99_s'] * 1e3:.3f} ms"
-        )
+        from heli_plant_node.node import format_stats
+
+        lines.append("plant: " + format_stats(s))
     rec = result.summary
     if rec.get("topics"):
         lines.append(f"recording {rec['bag']}: {rec['messages']} messages")

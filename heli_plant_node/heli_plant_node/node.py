@@ -165,6 +165,7 @@ class PlantNode(HeliNode):
         self.first_sent_wall = math.nan
         self.gate_opened_wall = math.nan
         self.first_answer_s = math.nan
+        self.timed_from_tick = 0  # the wall time of the run is measured from this tick on
         if not self.lockstep:
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self._gate_timer = self.create_timer(0.01, self._realtime_start, clock=steady)
@@ -187,10 +188,13 @@ class PlantNode(HeliNode):
             return
         if not self.awaiting or cmd.stamp_ns != self.t_ns:
             return  # late (real time: already counted as missed) or stray
-        if self.lockstep or self._timer is not None:
-            self.latencies_s.append(time.monotonic() - self.sent_wall)
-        else:  # real time, the start-up answer to tick 0 (not a deadline)
-            self.first_answer_s = time.monotonic() - self.sent_wall
+        latency = time.monotonic() - self.sent_wall
+        if self.k == 0 and self.params["wait_for_peers"]:
+            # the start-up handshake (discovery, first reference, first solve): no deadline,
+            # no latency sample, reported apart
+            self.first_answer_s = latency
+        else:
+            self.latencies_s.append(latency)
         self.command = cmd.values
         if not self.lockstep:
             self._publish_rest()
@@ -233,6 +237,10 @@ class PlantNode(HeliNode):
         self.awaiting = False
         self.k += 1
         if self.k == 1:
+            if self.lockstep and self.params["wait_for_peers"]:
+                # lockstep speed is timed from the end of the start-up handshake
+                self.run_wall_start = time.monotonic()
+                self.timed_from_tick = 1
             how = "answered" if self.command is not None else "not answered (deadline missed)"
             self.get_logger().info(
                 f"tick 0 {how} {time.monotonic() - self.gate_opened_wall:.3f} s after "
@@ -270,7 +278,7 @@ class PlantNode(HeliNode):
             self._check_startup()
             return
         if not self.awaiting:
-            if self.k == 0:
+            if self.k == 0 and not self.params["wait_for_peers"]:
                 self.run_wall_start = time.monotonic()
             self._publish_tick()
         executor.spin_once(timeout_sec=0.05)
@@ -358,8 +366,8 @@ class PlantNode(HeliNode):
         lat = np.asarray(self.latencies_s, dtype=float)
         wall = (self.run_wall_end or time.monotonic()) - self.run_wall_start
         wall = wall if math.isfinite(wall) else 0.0
-        sim = self.k * self.dt
-        return {
+        timed = max(0, self.k - self.timed_from_tick) * self.dt
+        stats = {
             "node": NODE_NAME,
             "mode": self.params["mode"],
             "rate": self.params["rate"],
@@ -367,9 +375,10 @@ class PlantNode(HeliNode):
             "ticks_planned": self.n_ticks,
             "finished": self.finished,
             "dt_s": self.dt,
-            "sim_time_s": sim,
+            "sim_time_s": self.k * self.dt,
+            "timed_sim_time_s": timed,
             "wall_time_s": wall,
-            "speed_x_realtime": sim / wall if wall > 0 else math.nan,
+            "speed_x_realtime": timed / wall if wall > 0 else math.nan,
             "missed_deadlines": self.missed,
             "rejected_commands": self.rejected,
             "first_answer_s": self.first_answer_s,
@@ -378,15 +387,14 @@ class PlantNode(HeliNode):
             "latency_p99_s": float(np.percentile(lat, 99)) if lat.size else math.nan,
             "latency_max_s": float(lat.max()) if lat.size else math.nan,
         }
+        # JSON has no NaN: what was not measured is null
+        return {
+            k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in stats.items()
+        }
 
     def summary_line(self) -> str:
-        s = self.stats()
-        return (
-            f"done: {s['ticks']}/{s['ticks_planned']} ticks, {s['sim_time_s']:.3f} s simulated in "
-            f"{s['wall_time_s']:.3f} s wall ({s['speed_x_realtime']:.1f}x real time), "
-            f"{s['missed_deadlines']} missed deadlines, latency median "
-            f"{s['latency_median_s'] * 1e3:.3f} ms p99 {s['latency_p99_s'] * 1e3:.3f} ms"
-        )
+        return "done: " + format_stats(self.stats())
 
     def on_stop(self) -> None:
         self._publish_rest()
@@ -397,6 +405,25 @@ class PlantNode(HeliNode):
         if path:
             Path(path).parent.mkdir(parents=True, exist_ok=True)
             Path(path).write_text(json.dumps(self.stats(), indent=2) + "\n")
+
+
+def format_stats(s: dict[str, Any]) -> str:
+    """A plant statistics dict (:meth:`PlantNode.stats`) as one line."""
+
+    def ms(v: float | None) -> str:
+        return "n/a" if v is None else f"{v * 1e3:.3f} ms"
+
+    speed = s.get("speed_x_realtime")
+    text = (
+        f"{s['ticks']}/{s['ticks_planned']} ticks, {s['sim_time_s']:.3f} s simulated, "
+        f"{'n/a' if speed is None else f'{speed:.2f}x'} real time"
+    )
+    if s.get("first_answer_s") is not None:
+        text += f" (after a start-up handshake of {ms(s['first_answer_s'])})"
+    return text + (
+        f", {s['missed_deadlines']} missed deadlines, measurement-to-command latency median "
+        f"{ms(s['latency_median_s'])}, p99 {ms(s['latency_p99_s'])}, max {ms(s['latency_max_s'])}"
+    )
 
 
 def _initial_command(harness: Any) -> np.ndarray:

@@ -8,9 +8,10 @@ What it does (the ROS ``launch`` package is not on PyPI, so this is our own, sma
 
 1. Loads and validates the scenario (a malformed file stops here, naming the bad key).
 2. Writes one ROS parameter file per node into ``DIR/params/`` -- the defaults of
-   ``config/nodes/*.yaml`` (node-name blocks with ``ros__parameters``) plus what this run
-   decides (scenario path, mode, rate, duration, the start-up gating); ``--params-file`` files
-   follow it on each node's command line, so they override it, as with ``ros2 run``.
+   ``config/nodes/*.yaml`` (found by ``heli_plant_node.config_paths``; node-name blocks with
+   ``ros__parameters``) plus what this run decides (scenario path, mode, rate, duration, the
+   start-up gating); ``--params-file`` files follow it on each node's command line, so they
+   override it, as with ``ros2 run``.
 3. Picks a fresh ``ROS_DOMAIN_ID`` and loopback-only discovery (``ros_env.loopback_env``) for
    every child, so parallel runs never see each other and nothing leaves 127.0.0.1.
 4. Starts the recorder (``DIR/bag``, a rosbag2 MCAP directory) and waits for its ``READY``, then
@@ -58,9 +59,16 @@ from heli_msgs_py.scenario_io import (  # noqa: E402
     scenario_dt,
 )
 
-#: Repository root (editable install) -- where config/nodes lives.
-ROOT = Path(__file__).resolve().parents[2]
-NODE_CONFIG_DIR = ROOT / "config" / "nodes"
+
+def node_config_dir() -> Path | None:
+    """config/nodes, found as every config file is (heli_plant_node.config_paths), or None."""
+    from heli_plant_node.config_paths import ConfigDirError, config_dir
+
+    try:
+        return config_dir("nodes")
+    except ConfigDirError:
+        return None  # the nodes' built-in defaults apply
+
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -177,8 +185,9 @@ def describe_exit(code: int | None) -> str:
 def node_params(spec: NodeSpec, overrides: dict[str, Any]) -> dict[str, Any]:
     """The node's parameter file content: config/nodes defaults updated with ``overrides``."""
     base: dict[str, Any] = {}
-    path = NODE_CONFIG_DIR / spec.config
-    if path.is_file():
+    where = node_config_dir()
+    path = where / spec.config if where is not None else None
+    if path is not None and path.is_file():
         try:
             base = yaml.safe_load(path.read_text()) or {}
         except yaml.YAMLError as exc:

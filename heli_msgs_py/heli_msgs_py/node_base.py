@@ -17,6 +17,7 @@ with the number the stack's topology expects.
 
 from __future__ import annotations
 
+import array
 import contextlib
 import math
 import signal
@@ -143,6 +144,10 @@ def make_executor(kind: str) -> Any:
     return SingleThreadedExecutor()
 
 
+#: What rclpy hands out for array parameters (lists, or array.array for numeric arrays).
+_SEQUENCES = (list, tuple, array.array)
+
+
 def _coerce(spec: ParamSpec, value: Any, node: str) -> Any:
     """The given value in the spec's type (an integer is accepted for a float), or an error."""
     want = spec.default
@@ -167,7 +172,7 @@ def _coerce(spec: ParamSpec, value: Any, node: str) -> Any:
             raise bad
         return value
     if isinstance(want, list | tuple):
-        if not isinstance(value, list | tuple) or isinstance(value, str):
+        if not isinstance(value, _SEQUENCES):
             raise bad
         items = list(value)
         if want and isinstance(want[0], str):
@@ -272,7 +277,7 @@ class HeliNode(Node):
                         successful=False, reason=f"parameter '{p.name}' cannot change at run time"
                     )
                 value = p.value
-                changes[p.name] = list(value) if isinstance(value, list | tuple) else value
+                changes[p.name] = list(value) if isinstance(value, _SEQUENCES) else value
             if not changes:
                 return SetParametersResult(successful=True)
             reason = apply(changes)

@@ -429,7 +429,8 @@ def format_stats(s: dict[str, Any]) -> str:
 def _initial_command(harness: Any) -> np.ndarray:
     """The input held before the first command arrives: the plant's trim input."""
     plant = harness.plant
-    for owner in (plant, getattr(plant, "model", None), getattr(plant, "trim_result", None)):
+    # LinearPlant: .model.u_trim; NonlinearPlant: .trim (its TrimResult).u_trim
+    for owner in (plant, getattr(plant, "model", None), getattr(plant, "trim", None)):
         u = getattr(owner, "u_trim", None)
         if u is not None:
             return np.array(u, dtype=float).reshape(N_INPUTS)

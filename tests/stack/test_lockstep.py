@@ -111,3 +111,37 @@ def test_lockstep_run_reproduces_study_and_recording(
     summary = json.loads((out / "summary.json").read_text())
     assert summary["exit_code"] == 0
     assert summary["recording"]["topics"]["/heli/state"] == n
+
+
+@pytest.mark.ros
+def test_lockstep_run_with_the_nonlinear_plant_reproduces_study(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
+    """The plant node steps whatever plant the scenario names: here the physics model."""
+    from heli_mpc_node.scenario import load_scenario
+    from heli_mpc_node.study import run_study
+    from heli_msgs_py.scenario_io import apply_overrides
+
+    text = (Path(__file__).resolve().parents[2] / "config/scenarios/example1.yaml").read_text()
+    assert "  kind: linear" in text
+    path = tmp_path / "example1_nonlinear.yaml"
+    path.write_text(text.replace("  kind: linear", "  kind: nonlinear", 1))
+    out = tmp_path / "run"
+    duration = 0.5
+    proc = subprocess.run(
+        launcher_cmd(
+            str(path), "--out", str(out), "--duration", str(duration), "--no-plots",
+            *domain_args(ros_env),
+        ),
+        env=ros_env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    scenario = apply_overrides(load_scenario(path), duration=duration)
+    assert scenario.plant == "nonlinear"
+    study = run_study(scenario)
+    bag = read_bag(out / "bag")
+    for topic, key in (("/heli/state", "state"), ("/heli/command", "command")):
+        _, values = joint_array(bag[topic])
+        assert values.shape == getattr(study, key).shape, topic
+        diff = float(np.max(np.abs(values - getattr(study, key))))
+        assert diff <= 1e-9, f"{key}: ROS run differs from the study by {diff:.3e}"

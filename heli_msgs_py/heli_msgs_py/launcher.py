@@ -235,8 +235,11 @@ class Launch:
                 shutil.rmtree(out / sub, ignore_errors=True)
             for f in ("summary.json", "plant_stats.json", "launch.json"):
                 (out / f).unlink(missing_ok=True)
-        for sub in ("params", "logs"):
-            (out / sub).mkdir(parents=True, exist_ok=True)
+        try:
+            for sub in ("params", "logs"):
+                (out / sub).mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise LaunchError(f"--out {out}: cannot create the run directory: {exc}") from None
         rec = opts.record
         common = {"scenario": scenario_arg, "wait_for_peers": True, "recording": rec}
         per_node = {

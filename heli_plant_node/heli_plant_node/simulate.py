@@ -13,13 +13,17 @@ kinematics, Padfield eq. 3.44, are singular at +-pi/2); a multiblade flap, lag o
 beyond 1 rad (hinge angles far outside the blade-element assumptions); an airspeed beyond the tip
 speed Omega R (advance ratio > 1: reverse flow over most of the disc, which the strip theory does
 not treat).  The inflow solve itself always converges (inflow.solve_momentum).
+
+Back-ends.  ``backend="auto"`` (default) uses the numba-compiled evaluator of fast.py (the same
+equations, 1e-12 agreement, ~30x faster) when numba is installed, else the numpy model;
+``"numpy"`` forces the reference model.evaluate, ``"numba"`` requires numba.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import model
+from . import fast, model
 from .errors import ModelError
 from .params import HelicopterParams
 from .states import N_INPUTS, N_STATES, STATE_NAMES
@@ -30,10 +34,19 @@ class NonlinearPlant:
     """The nonlinear model as a plant stepped once per tick (see module docstring)."""
 
     def __init__(
-        self, params: HelicopterParams, trim_result: TrimResult, substeps: int = 4
+        self,
+        params: HelicopterParams,
+        trim_result: TrimResult,
+        substeps: int = 4,
+        backend: str = "auto",
     ) -> None:
         if int(substeps) < 1:
             raise ModelError(f"substeps: must be >= 1, got {substeps}")
+        if backend not in ("auto", "numpy", "numba"):
+            raise ModelError(f"backend: 'auto', 'numpy' or 'numba', got {backend!r}")
+        if backend == "numba" and not fast.AVAILABLE:
+            raise ModelError("backend: 'numba' requested but numba is not installed")
+        self.backend = "numba" if backend != "numpy" and fast.AVAILABLE else "numpy"
         self.params = params
         self.trim = trim_result
         self.substeps = int(substeps)
@@ -86,6 +99,22 @@ class NonlinearPlant:
         h = self._dt / self.substeps
         dpsi = self.params.omega * h
         x, psi = self._x, self._psi
+        if self.backend == "numba":
+            packed = fast.pack(self.params)
+            u = np.ascontiguousarray(u)
+            vmax = self.params.omega * self.params.radius
+            for _ in range(self.substeps):
+                out = np.empty(N_STATES)
+                lam, status = fast.rk4_substep(x, u, psi, h, self._lam, out, *packed)
+                if status:
+                    fast.raise_status(status, lam)
+                self.evaluations += 4
+                self._lam, x = lam, out
+                psi += dpsi
+                if not fast.domain_ok(x, MAX_PITCH_ATTITUDE, MAX_BLADE_ANGLE, vmax):
+                    check_domain(self.params, x)  # raises with the reason
+            self._x, self._psi = x, psi
+            return
         for _ in range(self.substeps):
             k1 = self._f(x, u, psi)
             k2 = self._f(x + 0.5 * h * k1, u, psi + 0.5 * dpsi)

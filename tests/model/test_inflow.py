@@ -143,8 +143,9 @@ def test_the_reported_state_converges(params):
     assert np.all(np.isfinite(plant.state))
 
 
-def test_plant_raises_a_clear_error_outside_the_domain(params, hover):
-    plant = NonlinearPlant(params, hover)
+@pytest.mark.parametrize("backend", ["numpy", "auto"])
+def test_plant_raises_a_clear_error_outside_the_domain(params, hover, backend):
+    plant = NonlinearPlant(params, hover, backend=backend)
     plant.perturb(np.r_[np.zeros(7), 1.6, np.zeros(33)])
     with pytest.raises(ModelError, match="Euler-angle"):
         plant.step(hover.u_trim)

@@ -1,0 +1,681 @@
+"""numba-compiled evaluator of the periodic model (the same equations as model.py, loops).
+
+:func:`model.evaluate` (numpy, batched, the reference) is ~1 ms per periodic evaluation, almost all
+of it numpy call overhead on small arrays.  This module evaluates the same periodic right-hand
+side for one state at one azimuth with explicit loops, compiled by numba (``cache=True``: the
+machine code is kept in __pycache__, so only the first import on a machine compiles), and one RK4
+substep of :class:`simulate.NonlinearPlant` in one call.  Every line follows a numpy counterpart:
+
+- multiblade transform (eq. 9): rotor.mbc_matrices, rotor.to_blades;
+- blade kinematics (eqs. 1, 2, 8): rotor.kinematics (rotating-basis position, velocity, rest
+  acceleration, Jacobian d p / d q of each of the 9 Gauss points of each blade);
+- strip aerodynamics (eqs. 4-7): rotor.AeroContext;
+- inflow (eqs. 10-11): inflow.wake_skew and inflow.solve_momentum, the same bracketed
+  secant / Illinois iteration in scalar form;
+- mass matrix and right-hand side: model._assemble (sum over points of dm G^T G and G^T f, by
+  blocks of G = [I, -[r x], dr/dq]), fuselage (fuselage.fuselage_loads), tail (tail.tail_loads),
+  gravity and Euler kinematics (rigid_body); the 22 x 22 system is symmetric positive definite
+  (a mass matrix) and is solved by Cholesky.
+
+tests/model/test_fast.py checks agreement with model.evaluate to 1e-10 (relative) on random
+states in hover and at 80 kt, and of whole NonlinearPlant trajectories.  If numba is missing,
+AVAILABLE is False and the plant uses model.evaluate.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from . import inflow as inflow_mod
+from .errors import ModelError
+from .fuselage import _nodes as _fuselage_nodes
+from .params import HelicopterParams
+from .rotor import geometry
+from .tail import tail_rotor_position
+
+try:  # optional: the numpy model is the reference and the fallback
+    import numba
+
+    AVAILABLE = True
+except ImportError:  # pragma: no cover - exercised only without numba
+    numba = None
+    AVAILABLE = False
+
+# layout of the packed scalar parameters
+_P_NAMES = (
+    "omega", "hinge_offset", "radius", "air_density", "chord", "lift_slope", "profile_drag",
+    "drag_rise", "twist", "wake_skew_gain", "wake_skew_w_sign", "disc_area", "flap_spring",
+    "lag_spring", "lag_damper", "bend_spring_1", "bend_spring_2", "bend_damper_1",
+    "bend_damper_2", "fuselage_mass", "mass", "gravity", "fuselage_downwash_factor",
+    "tail_thrust_gain", "tail_hub_drag_area", "tailplane_area", "tailplane_arm",
+    "tailplane_lift_slope", "fin_area", "fin_arm", "fin_height", "fin_lift_slope",
+)  # fmt: skip
+_I = {n: i for i, n in enumerate(_P_NAMES)}
+
+#: status codes returned by the compiled step
+OK, NOT_CONVERGED, NOT_FINITE = 0, 1, 2
+
+
+@lru_cache(maxsize=16)
+def pack(params: HelicopterParams) -> tuple:
+    """The arrays the compiled evaluator needs (cached per parameter set)."""
+    from .model import mass_properties  # local: model imports nothing from here
+
+    geo = geometry(params)
+    mp = mass_properties(params)
+    prm = np.empty(len(_P_NAMES))
+    for name, i in _I.items():
+        if name == "fuselage_mass":
+            prm[i] = mp.fuselage_mass
+        elif name == "disc_area":
+            prm[i] = params.disc_area
+        else:
+            prm[i] = float(getattr(params, name))
+    r_as, k_lift, k_fric, k_pres = _fuselage_nodes(params)
+    fus = np.ascontiguousarray(np.stack([k_lift, k_fric, k_pres], 0))
+    return (
+        prm,
+        np.ascontiguousarray(geo.arm),
+        np.ascontiguousarray(geo.seg.astype(np.int64)),
+        np.ascontiguousarray(geo.arclen),
+        np.ascontiguousarray(geo.dr),
+        np.ascontiguousarray(geo.dm),
+        np.ascontiguousarray(geo.c_bs),
+        np.ascontiguousarray(geo.r_hub),
+        np.ascontiguousarray(mp.fuselage_cg),
+        np.ascontiguousarray(mp.fuselage_inertia),
+        np.ascontiguousarray(r_as),
+        fus,
+        np.ascontiguousarray(tail_rotor_position(params)),
+    )
+
+
+def _njit(fn):
+    return numba.njit(cache=True, fastmath=False, error_model="numpy")(fn) if AVAILABLE else fn
+
+
+@_njit
+def _cross(a0, a1, a2, b0, b1, b2):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@_njit
+def _thrust_and_loads(lam0, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm,
+                      f_rot, full):  # fmt: skip
+    """Strip forces (rotor.AeroContext._strip / loads); returns the shaft-axis thrust."""
+    a0 = prm[5]
+    d0 = prm[6]
+    d2 = prm[7]
+    total = 0.0
+    for b in range(4):
+        for p in range(9):
+            lam = lam0 + lamc * coscyc[b, p]
+            ut = ut0[b, p] + lam * tz[b, p]
+            up = up0[b, p] + lam * nz[b, p]
+            th = theta[b, p]
+            q = qdr[p]
+            normal = q * a0 * (th * ut * ut - up * ut)
+            lift_phi = q * a0 * (th * ut * up - up * up)
+            e = th * ut - up
+            drag = q * (d0 * ut * ut + d2 * e * e)
+            chordwise = lift_phi + drag
+            total += normal * nz[b, p] - chordwise * tz[b, p]
+            if full:
+                f_rot[b, p, 0] = normal * nx[b, p] - chordwise * tx[b, p]
+                f_rot[b, p, 1] = normal * ny[b, p] - chordwise * ty[b, p]
+                f_rot[b, p, 2] = normal * nz[b, p] - chordwise * tz[b, p]
+    return total
+
+
+@_njit
+def _skew(lam, vs0, vs2, prm):
+    """Wake angle and lambda_c (inflow.wake_skew)."""
+    chi = math.atan2(vs0, abs(prm[10] * vs2 + lam))
+    return chi, prm[9] * lam * math.tan(0.5 * chi)
+
+
+@_njit
+def _residual(lam, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr,
+              prm, f_rot):  # fmt: skip
+    _, lamc = _skew(lam, vs0, vs2, prm)
+    t = _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm,
+                          f_rot, False)  # fmt: skip
+    d = lam - vs2
+    return t / rho_a2 - lam * math.sqrt(vs0 * vs0 + vs1 * vs1 + d * d)
+
+
+@_njit
+def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc,
+                  qdr, prm, f_rot):  # fmt: skip
+    """inflow.solve_momentum for one case; returns (lambda_0, status)."""
+    tol_rel = 1e-12
+    x = guess
+    f = _residual(x, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr,
+                  prm, f_rot)  # fmt: skip
+    if not math.isfinite(f):
+        return x, 2
+    xp = x * (1.0 + 1e-3) + 1e-3
+    fp = _residual(xp, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc,
+                   qdr, prm, f_rot)  # fmt: skip
+    if not math.isfinite(fp):
+        return xp, 2
+    lo, flo, hi, fhi = -np.inf, 0.0, np.inf, 0.0
+    for xs, fs in ((xp, fp), (x, f)):
+        if fs > 0.0 and xs > lo:
+            lo, flo = xs, fs
+        if fs < 0.0 and xs < hi:
+            hi, fhi = xs, fs
+    side = 0.0
+    expand = 0.5 * (abs(x) + 1.0)
+    if f == 0.0:
+        return x, 0
+    for _ in range(200):
+        both = math.isfinite(lo) and math.isfinite(hi)
+        sec = x - f * (x - xp) / (f - fp) if f != fp else np.nan
+        towards = 1.0 if math.isfinite(lo) else -1.0
+        step = np.nan
+        if math.isfinite(sec):
+            step = min(max(sec - x, -expand), expand)
+        if not math.isfinite(step) or np.sign(step) != towards:
+            step = towards * expand
+        if abs(step) >= expand:
+            expand = 2.0 * expand
+        if both:
+            falsi = hi - fhi * (hi - lo) / (fhi - flo)
+            new = falsi if (falsi > lo and falsi < hi) else 0.5 * (lo + hi)
+        else:
+            new = x + step
+        fn = _residual(new, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta,
+                       coscyc, qdr, prm, f_rot)  # fmt: skip
+        if not math.isfinite(fn):
+            return new, 2
+        tol = tol_rel * (1.0 + abs(new))
+        done = abs(new - x) < tol or fn == 0.0
+        if both:
+            if fn > 0.0:
+                if side > 0:
+                    fhi = 0.5 * fhi
+                side = 1.0
+            elif fn < 0.0:
+                if side < 0:
+                    flo = 0.5 * flo
+                side = -1.0
+        xp, fp = x, f
+        x, f = new, fn
+        if f > 0.0 and x > lo:
+            lo, flo = x, f
+        if f < 0.0 and x < hi:
+            hi, fhi = x, f
+        if math.isfinite(lo) and math.isfinite(hi) and hi - lo < tol:
+            done = True
+        if done:
+            return x, 0
+    return x, 1
+
+
+@_njit
+def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs, r_hub, cg, i_f,
+                r_as, fus, r_t):  # fmt: skip
+    """Periodic dx/dt into xdot (41,) at azimuth psi; returns (lambda_0, status)."""
+    Om = prm[0]
+    e = prm[1]
+    R = prm[2]
+    rho = prm[3]
+    vel = x[0:3]
+    w = x[3:6]
+    # ---- multiblade -> blades (eq. 9)
+    T = np.empty((4, 4))
+    T1 = np.empty((4, 4))
+    T2 = np.empty((4, 4))
+    cpsi = np.empty(4)
+    spsi = np.empty(4)
+    for b in range(4):
+        ps = psi - 0.5 * np.pi * b
+        c, s = math.cos(ps), math.sin(ps)
+        cpsi[b], spsi[b] = c, s
+        sg = 1.0 if b % 2 == 1 else -1.0  # (-1)^i, i = b + 1
+        T[b, 0], T[b, 1], T[b, 2], T[b, 3] = 1.0, c, s, sg
+        T1[b, 0], T1[b, 1], T1[b, 2], T1[b, 3] = 0.0, -s, c, 0.0
+        T2[b, 0], T2[b, 1], T2[b, 2], T2[b, 3] = 0.0, -c, -s, 0.0
+    q_mb = np.empty((4, 4))
+    qd_mb = np.empty((4, 4))
+    for j in range(4):
+        for c in range(4):
+            q_mb[j, c] = x[9 + 8 * j + 2 * c]
+            qd_mb[j, c] = x[10 + 8 * j + 2 * c]
+    q = np.zeros((4, 4))
+    qd = np.zeros((4, 4))
+    for b in range(4):
+        for j in range(4):
+            for c in range(4):
+                q[b, j] += T[b, c] * q_mb[j, c]
+                qd[b, j] += T[b, c] * qd_mb[j, c] + Om * T1[b, c] * q_mb[j, c]
+    # ---- kinematics (rotor.kinematics)
+    r = np.empty((4, 9, 3))
+    v = np.empty((4, 9, 3))
+    a_rest = np.empty((4, 9, 3))
+    gq = np.empty((4, 9, 3, 4))  # body-axes dr/dq
+    ut0 = np.empty((4, 9))
+    up0 = np.empty((4, 9))
+    tz = np.empty((4, 9))
+    nz = np.empty((4, 9))
+    tx = np.empty((4, 9))
+    ty = np.empty((4, 9))
+    nx = np.empty((4, 9))
+    ny = np.empty((4, 9))
+    theta = np.empty((4, 9))
+    coscyc = np.empty((4, 9))
+    E = np.empty((4, 3, 3))
+    D = np.empty((3, 6, 3))
+    C = np.empty((3, 4, 3))
+    Lp = np.empty((4, 3))
+    P = np.empty((3, 3))
+    J = np.empty((3, 4))
+    for b in range(4):
+        c, s = cpsi[b], spsi[b]
+        # E = C_BS @ Es, Es columns e_r = (-c, s, 0), e_t = (s, c, 0), e_u = (0, 0, -1)
+        for i in range(3):
+            E[b, i, 0] = -c_bs[i, 0] * c + c_bs[i, 1] * s
+            E[b, i, 1] = c_bs[i, 0] * s + c_bs[i, 1] * c
+            E[b, i, 2] = -c_bs[i, 2]
+        z = q[b, 1]
+        zd = qd[b, 1]
+        cz, sz = math.cos(z), math.sin(z)
+        for m in range(3):
+            dof = 0 if m == 0 else m + 1  # SEGMENT_DOF = (0, 2, 3)
+            bb = q[b, dof]
+            bd = qd[b, dof]
+            cb, sb = math.cos(bb), math.sin(bb)
+            cbcz, sbcz, cbsz, sbsz = cb * cz, sb * cz, cb * sz, sb * sz
+            D[m, 0, 0], D[m, 0, 1], D[m, 0, 2] = cbcz, -sz, sbcz
+            D[m, 1, 0], D[m, 1, 1], D[m, 1, 2] = -sbcz, 0.0, cbcz
+            D[m, 2, 0], D[m, 2, 1], D[m, 2, 2] = -cbsz, -cz, -sbsz
+            D[m, 3, 0], D[m, 3, 1], D[m, 3, 2] = -cbcz, 0.0, -sbcz
+            D[m, 4, 0], D[m, 4, 1], D[m, 4, 2] = sbsz, 0.0, -cbsz
+            D[m, 5, 0], D[m, 5, 1], D[m, 5, 2] = -cbcz, sz, -sbcz
+            for k in range(3):
+                C[m, 0, k] = D[m, 0, k]
+                C[m, 1, k] = D[m, 1, k] * bd + D[m, 2, k] * zd
+                C[m, 2, k] = (
+                    D[m, 3, k] * bd * bd + 2.0 * D[m, 4, k] * bd * zd + D[m, 5, k] * zd * zd
+                )
+                C[m, 3, k] = D[m, 2, k]
+        for p in range(9):
+            for n in range(4):
+                for k in range(3):
+                    acc = 0.0
+                    for m in range(3):
+                        acc += arm[p, m] * C[m, n, k]
+                    Lp[n, k] = acc
+            for k in range(3):
+                J[k, 1] = Lp[3, k]
+                J[k, 0] = arm[p, 0] * D[0, 1, k]
+                J[k, 2] = arm[p, 1] * D[1, 1, k]
+                J[k, 3] = arm[p, 2] * D[2, 1, k]
+            a_ = Lp[0, 0] + e
+            b_ = Lp[0, 1]
+            ad, bdd = Lp[1, 0], Lp[1, 1]
+            P[0, 0], P[0, 1], P[0, 2] = a_, b_, Lp[0, 2]
+            P[1, 0] = ad - Om * b_
+            P[1, 1] = bdd + Om * a_
+            P[1, 2] = Lp[1, 2]
+            P[2, 0] = Lp[2, 0] - 2.0 * Om * bdd - Om * Om * a_
+            P[2, 1] = Lp[2, 1] + 2.0 * Om * ad - Om * Om * b_
+            P[2, 2] = Lp[2, 2]
+            rr = np.empty(3)
+            rd = np.empty(3)
+            r2 = np.empty(3)
+            for i in range(3):
+                ei0, ei1, ei2 = E[b, i, 0], E[b, i, 1], E[b, i, 2]
+                rr[i] = r_hub[i] + ei0 * P[0, 0] + ei1 * P[0, 1] + ei2 * P[0, 2]
+                rd[i] = ei0 * P[1, 0] + ei1 * P[1, 1] + ei2 * P[1, 2]
+                r2[i] = ei0 * P[2, 0] + ei1 * P[2, 1] + ei2 * P[2, 2]
+                for d in range(4):
+                    gq[b, p, i, d] = ei0 * J[0, d] + ei1 * J[1, d] + ei2 * J[2, d]
+            wr0, wr1, wr2 = _cross(w[0], w[1], w[2], rr[0], rr[1], rr[2])
+            v0, v1, v2 = vel[0] + wr0 + rd[0], vel[1] + wr1 + rd[1], vel[2] + wr2 + rd[2]
+            a1x, a1y, a1z = _cross(w[0], w[1], w[2], vel[0], vel[1], vel[2])
+            a2x, a2y, a2z = _cross(w[0], w[1], w[2], wr0, wr1, wr2)
+            a3x, a3y, a3z = _cross(w[0], w[1], w[2], rd[0], rd[1], rd[2])
+            a_rest[b, p, 0] = a1x + a2x + 2.0 * a3x + r2[0]
+            a_rest[b, p, 1] = a1y + a2y + 2.0 * a3y + r2[1]
+            a_rest[b, p, 2] = a1z + a2z + 2.0 * a3z + r2[2]
+            for i in range(3):
+                r[b, p, i] = rr[i]
+            v[b, p, 0], v[b, p, 1], v[b, p, 2] = v0, v1, v2
+            # section unit vectors: t = -d_z, n = d x t (segment of the point)
+            sgm = seg[p]
+            t0, t1, t2 = -D[sgm, 2, 0], -D[sgm, 2, 1], -D[sgm, 2, 2]
+            n0, n1, n2 = _cross(D[sgm, 0, 0], D[sgm, 0, 1], D[sgm, 0, 2], t0, t1, t2)
+            # air velocity in the rotating basis: w_rot = -E^T v
+            wr_0 = -(E[b, 0, 0] * v0 + E[b, 1, 0] * v1 + E[b, 2, 0] * v2)
+            wr_1 = -(E[b, 0, 1] * v0 + E[b, 1, 1] * v1 + E[b, 2, 1] * v2)
+            wr_2 = -(E[b, 0, 2] * v0 + E[b, 1, 2] * v1 + E[b, 2, 2] * v2)
+            ut0[b, p] = -(wr_0 * t0 + wr_1 * t1 + wr_2 * t2)
+            up0[b, p] = -(wr_0 * n0 + wr_1 * n1 + wr_2 * n2)
+            tx[b, p], ty[b, p], tz[b, p] = t0, t1, t2
+            nx[b, p], ny[b, p], nz[b, p] = n0, n1, n2
+            theta[b, p] = u[0] + u[1] * c + u[2] * s + prm[8] * arclen[p] / R
+            coscyc[b, p] = c * a_ / R
+    qdr = np.empty(9)
+    for p in range(9):
+        qdr[p] = 0.5 * rho * prm[4] * dr[p]
+    # ---- inflow (eqs. 10-11)
+    vs0 = vel[0] * c_bs[0, 0] + vel[1] * c_bs[1, 0] + vel[2] * c_bs[2, 0]
+    vs1 = vel[0] * c_bs[0, 1] + vel[1] * c_bs[1, 1] + vel[2] * c_bs[2, 1]
+    vs2 = vel[0] * c_bs[0, 2] + vel[1] * c_bs[1, 2] + vel[2] * c_bs[2, 2]
+    rho_a2 = 2.0 * rho * prm[11]
+    f_rot = np.empty((4, 9, 3))
+    lam, status = _solve_inflow(lam_guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny,
+                                theta, coscyc, qdr, prm, f_rot)  # fmt: skip
+    if status != 0:
+        return lam, status
+    _, lamc = _skew(lam, vs0, vs2, prm)
+    _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm, f_rot,
+                      True)  # fmt: skip
+    # ---- mass matrix and right-hand side (model._assemble), by blocks of G
+    M = np.zeros((22, 22))
+    F = np.zeros(22)
+    for b in range(4):
+        o = 6 + 4 * b
+        for p in range(9):
+            mp_ = dm[p]
+            r0, r1, r2_ = r[b, p, 0], r[b, p, 1], r[b, p, 2]
+            fa = np.empty(3)
+            for i in range(3):
+                fa[i] = (
+                    E[b, i, 0] * f_rot[b, p, 0]
+                    + E[b, i, 1] * f_rot[b, p, 1]
+                    + E[b, i, 2] * f_rot[b, p, 2]
+                )
+            f0 = fa[0] - mp_ * a_rest[b, p, 0]
+            f1 = fa[1] - mp_ * a_rest[b, p, 1]
+            f2 = fa[2] - mp_ * a_rest[b, p, 2]
+            # translation rows: G_v = I
+            F[0] += f0
+            F[1] += f1
+            F[2] += f2
+            # rotation rows: G_w^T f = r x f
+            m0, m1, m2 = _cross(r0, r1, r2_, f0, f1, f2)
+            F[3] += m0
+            F[4] += m1
+            F[5] += m2
+            for i in range(3):
+                M[i, i] += mp_
+            # M[v, w] = dm (-[r x]); M[w, w] = dm [r x]^T [r x] = dm (|r|^2 I - r r^T)
+            rn = r0 * r0 + r1 * r1 + r2_ * r2_
+            M[0, 4] += mp_ * r2_
+            M[0, 5] -= mp_ * r1
+            M[1, 3] -= mp_ * r2_
+            M[1, 5] += mp_ * r0
+            M[2, 3] += mp_ * r1
+            M[2, 4] -= mp_ * r0
+            rv = (r0, r1, r2_)
+            for i in range(3):
+                for k in range(3):
+                    M[3 + i, 3 + k] += mp_ * ((rn if i == k else 0.0) - rv[i] * rv[k])
+            for d in range(4):
+                g0, g1, g2 = gq[b, p, 0, d], gq[b, p, 1, d], gq[b, p, 2, d]
+                F[o + d] += g0 * f0 + g1 * f1 + g2 * f2
+                M[0, o + d] += mp_ * g0
+                M[1, o + d] += mp_ * g1
+                M[2, o + d] += mp_ * g2
+                c0, c1, c2 = _cross(r0, r1, r2_, g0, g1, g2)
+                M[3, o + d] += mp_ * c0
+                M[4, o + d] += mp_ * c1
+                M[5, o + d] += mp_ * c2
+                for d2 in range(d, 4):
+                    M[o + d, o + d2] += mp_ * (
+                        g0 * gq[b, p, 0, d2] + g1 * gq[b, p, 1, d2] + g2 * gq[b, p, 2, d2]
+                    )
+        # springs and dampers
+        d1 = q[b, 2] - q[b, 0]
+        d2_ = q[b, 3] - q[b, 2]
+        d1d = qd[b, 2] - qd[b, 0]
+        d2d = qd[b, 3] - qd[b, 2]
+        mm1 = prm[15] * d1 + prm[17] * d1d
+        mm2 = prm[16] * d2_ + prm[18] * d2d
+        F[o + 0] += -prm[12] * q[b, 0] + mm1
+        F[o + 1] += -prm[13] * q[b, 1] - prm[14] * qd[b, 1]
+        F[o + 2] += -mm1 + mm2
+        F[o + 3] += -mm2
+    # fuselage rigid body at c: Gc = [I, -[c x]]
+    m_f = prm[19]
+    c0, c1, c2 = cg[0], cg[1], cg[2]
+    for i in range(3):
+        M[i, i] += m_f
+    M[0, 4] += m_f * c2
+    M[0, 5] -= m_f * c1
+    M[1, 3] -= m_f * c2
+    M[1, 5] += m_f * c0
+    M[2, 3] += m_f * c1
+    M[2, 4] -= m_f * c0
+    cn = c0 * c0 + c1 * c1 + c2 * c2
+    cv = (c0, c1, c2)
+    for i in range(3):
+        for k in range(3):
+            M[3 + i, 3 + k] += m_f * ((cn if i == k else 0.0) - cv[i] * cv[k]) + i_f[i, k]
+    wv0, wv1, wv2 = _cross(w[0], w[1], w[2], vel[0], vel[1], vel[2])
+    wc0, wc1, wc2 = _cross(w[0], w[1], w[2], c0, c1, c2)
+    wwc0, wwc1, wwc2 = _cross(w[0], w[1], w[2], wc0, wc1, wc2)
+    ac0, ac1, ac2 = wv0 + wwc0, wv1 + wwc1, wv2 + wwc2
+    F[0] -= m_f * ac0
+    F[1] -= m_f * ac1
+    F[2] -= m_f * ac2
+    cm0, cm1, cm2 = _cross(c0, c1, c2, ac0, ac1, ac2)
+    F[3] -= m_f * cm0
+    F[4] -= m_f * cm1
+    F[5] -= m_f * cm2
+    iw0 = i_f[0, 0] * w[0] + i_f[0, 1] * w[1] + i_f[0, 2] * w[2]
+    iw1 = i_f[1, 0] * w[0] + i_f[1, 1] * w[1] + i_f[1, 2] * w[2]
+    iw2 = i_f[2, 0] * w[0] + i_f[2, 1] * w[1] + i_f[2, 2] * w[2]
+    h0, h1, h2 = _cross(w[0], w[1], w[2], iw0, iw1, iw2)
+    F[3] -= h0
+    F[4] -= h1
+    F[5] -= h2
+    # gravity (rigid_body.gravity_body)
+    phi, th_ = x[6], x[7]
+    mg = prm[20] * prm[21]
+    F[0] += mg * -math.sin(th_)
+    F[1] += mg * math.sin(phi) * math.cos(th_)
+    F[2] += mg * math.cos(phi) * math.cos(th_)
+    # fuselage aerodynamics (fuselage.fuselage_loads)
+    kdw = prm[22] * lam
+    for nd in range(r_as.shape[0]):
+        x0, x1, x2 = r_as[nd, 0], r_as[nd, 1], r_as[nd, 2]
+        k0, k1, k2 = _cross(w[0], w[1], w[2], x0, x1, x2)
+        a0_ = -(vel[0] + k0)
+        a1_ = -(vel[1] + k1)
+        a2_ = -(vel[2] + k2) + kdw
+        perp2 = a1_ * a1_ + a2_ * a2_
+        speed = math.sqrt(perp2 + a0_ * a0_)
+        perp = math.sqrt(perp2)
+        cf = fus[1, nd] * speed
+        cp = fus[2, nd] * perp - fus[0, nd] * a0_
+        df0 = cf * a0_
+        df1 = cf * a1_ + cp * a1_
+        df2 = cf * a2_ + cp * a2_
+        F[0] += df0
+        F[1] += df1
+        F[2] += df2
+        mf0, mf1, mf2 = _cross(x0, x1, x2, df0, df1, df2)
+        F[3] += mf0
+        F[4] += mf1
+        F[5] += mf2
+    # tail rotor, hub drag, empennage (tail.tail_loads)
+    t0, t1, t2 = r_t[0], r_t[1], r_t[2]
+    k0, k1, k2 = _cross(w[0], w[1], w[2], t0, t1, t2)
+    vt0, vt1, vt2 = -(vel[0] + k0), -(vel[1] + k1), -(vel[2] + k2)
+    kd = 0.5 * rho * prm[24] * math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
+    ft0, ft1, ft2 = kd * vt0, prm[23] * u[3] + kd * vt1, kd * vt2
+    mt0, mt1, mt2 = _cross(t0, t1, t2, ft0, ft1, ft2)
+    F[0] += ft0
+    F[1] += ft1
+    F[2] += ft2
+    F[3] += mt0
+    F[4] += mt1
+    F[5] += mt2
+    if prm[25] > 0:
+        xa = -prm[26]
+        k0, k1, k2 = _cross(w[0], w[1], w[2], xa, 0.0, 0.0)
+        vx, vz = -(vel[0] + k0), -(vel[2] + k2)
+        fz = 0.5 * rho * prm[25] * prm[27] * abs(vx) * vz
+        mm0, mm1_, mm2_ = _cross(xa, 0.0, 0.0, 0.0, 0.0, fz)
+        F[2] += fz
+        F[3] += mm0
+        F[4] += mm1_
+        F[5] += mm2_
+    if prm[28] > 0:
+        xa, za = -prm[29], -prm[30]
+        k0, k1, k2 = _cross(w[0], w[1], w[2], xa, 0.0, za)
+        vx, vy = -(vel[0] + k0), -(vel[1] + k1)
+        fy = 0.5 * rho * prm[28] * prm[31] * abs(vx) * vy
+        mm0, mm1_, mm2_ = _cross(xa, 0.0, za, 0.0, fy, 0.0)
+        F[1] += fy
+        F[3] += mm0
+        F[4] += mm1_
+        F[5] += mm2_
+    # ---- symmetric positive definite solve (Cholesky, upper triangle filled above)
+    n = 22
+    for i in range(n):
+        for k in range(i):
+            M[i, k] = M[k, i]
+    Lc = np.zeros((n, n))
+    for j in range(n):
+        sdiag = M[j, j]
+        for k in range(j):
+            sdiag -= Lc[j, k] * Lc[j, k]
+        if not sdiag > 0.0:
+            return lam, 2
+        ljj = math.sqrt(sdiag)
+        Lc[j, j] = ljj
+        for i in range(j + 1, n):
+            sij = M[i, j]
+            for k in range(j):
+                sij -= Lc[i, k] * Lc[j, k]
+            Lc[i, j] = sij / ljj
+    yv = np.empty(n)
+    for i in range(n):
+        sy = F[i]
+        for k in range(i):
+            sy -= Lc[i, k] * yv[k]
+        yv[i] = sy / Lc[i, i]
+    acc = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        sa = yv[i]
+        for k in range(i + 1, n):
+            sa -= Lc[k, i] * acc[k]
+        acc[i] = sa / Lc[i, i]
+    # ---- blade accelerations -> multiblade (eq. 9 inverse)
+    rhs = np.empty((4, 4))
+    for b in range(4):
+        for j in range(4):
+            sr = acc[6 + 4 * b + j]
+            for c in range(4):
+                sr -= 2.0 * Om * T1[b, c] * qd_mb[j, c] + Om * Om * T2[b, c] * q_mb[j, c]
+            rhs[b, j] = sr
+    wts = (0.25, 0.5, 0.5, 0.25)
+    for i in range(6):
+        xdot[i] = acc[i]
+    p_, q_, r_ = w[0], w[1], w[2]
+    sp, cp_ = math.sin(phi), math.cos(phi)
+    ctt, ttt = math.cos(th_), math.tan(th_)
+    xdot[6] = p_ + (q_ * sp + r_ * cp_) * ttt
+    xdot[7] = q_ * cp_ - r_ * sp
+    xdot[8] = (q_ * sp + r_ * cp_) / ctt
+    for j in range(4):
+        for c in range(4):
+            sm = 0.0
+            for b in range(4):
+                sm += T[b, c] * wts[c] * rhs[b, j]
+            xdot[9 + 8 * j + 2 * c] = qd_mb[j, c]
+            xdot[10 + 8 * j + 2 * c] = sm
+    return lam, 0
+
+
+@_njit
+def rk4_substep(x, u, psi, h, lam, out, prm, arm, seg, arclen, dr, dm, c_bs, r_hub, cg, i_f, r_as,
+                fus, r_t):  # fmt: skip
+    """One classical RK4 step of length h (s) from azimuth psi into out; returns (lambda, status)
+    with lambda the last stage's lambda_0 (the warm start of the next call)."""
+    n = x.shape[0]
+    dpsi = prm[0] * h
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    xs = np.empty(n)
+    lam, st = derivatives(x, u, psi, lam, k1, prm, arm, seg, arclen, dr, dm, c_bs, r_hub, cg, i_f,
+                          r_as, fus, r_t)  # fmt: skip
+    if st != 0:
+        return lam, st
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k1[i]
+    lam, st = derivatives(xs, u, psi + 0.5 * dpsi, lam, k2, prm, arm, seg, arclen, dr, dm, c_bs,
+                          r_hub, cg, i_f, r_as, fus, r_t)  # fmt: skip
+    if st != 0:
+        return lam, st
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * h * k2[i]
+    lam, st = derivatives(xs, u, psi + 0.5 * dpsi, lam, k3, prm, arm, seg, arclen, dr, dm, c_bs,
+                          r_hub, cg, i_f, r_as, fus, r_t)  # fmt: skip
+    if st != 0:
+        return lam, st
+    for i in range(n):
+        xs[i] = x[i] + h * k3[i]
+    lam, st = derivatives(xs, u, psi + dpsi, lam, k4, prm, arm, seg, arclen, dr, dm, c_bs, r_hub,
+                          cg, i_f, r_as, fus, r_t)  # fmt: skip
+    if st != 0:
+        return lam, st
+    for i in range(n):
+        out[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    return lam, 0
+
+
+@_njit
+def domain_ok(x, max_pitch, max_blade, max_speed):
+    """True if x is finite and inside the bounds of simulate.check_domain (a fast pre-check)."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return False
+    if abs(x[7]) >= max_pitch:
+        return False
+    for i in range(9, x.shape[0], 2):
+        if abs(x[i]) > max_blade:
+            return False
+    return math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) <= max_speed
+
+
+def raise_status(status: int, lam: float) -> None:
+    """The ModelError the numpy path would raise for a compiled status code."""
+    if status == NOT_CONVERGED:
+        raise ModelError(
+            f"inflow: the momentum equation (eq. 11) did not converge in {inflow_mod.MAX_ITER} "
+            f"iterations (lambda_0 [{lam}])"
+        )
+    if status == NOT_FINITE:
+        raise ModelError(
+            f"inflow: the momentum residual (eq. 11) is not finite at lambda_0 [{lam}] m/s (or "
+            "the mass matrix is not positive definite): the state is outside the model's domain "
+            "(non-finite velocities, rates or blade angles)"
+        )
+
+
+def periodic_derivatives(
+    params: HelicopterParams, x: np.ndarray, u: np.ndarray, psi: float, lam_guess: float
+) -> tuple[np.ndarray, float]:
+    """Compiled periodic model: (dx/dt (41,), lambda_0); ModelError as model.evaluate."""
+    xdot = np.empty(41)
+    lam, st = derivatives(
+        np.ascontiguousarray(x, dtype=float),
+        np.ascontiguousarray(u, dtype=float),
+        float(psi),
+        float(lam_guess),
+        xdot,
+        *pack(params),
+    )
+    raise_status(st, lam)
+    return xdot, lam

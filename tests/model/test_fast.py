@@ -1,0 +1,86 @@
+"""The numba evaluator (fast.py) against the numpy reference model (model.evaluate)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from heli_plant_node.errors import ModelError
+from heli_plant_node.params import load_helicopter
+from heli_plant_node.simulate import NonlinearPlant
+
+from heli_plant_node import fast, model, trim
+
+pytestmark = pytest.mark.skipif(not fast.AVAILABLE, reason="numba not installed")
+
+# perturbation scales: velocities (m/s), rates (rad/s), attitudes, multiblade states
+_SCALE = np.r_[np.full(3, 3.0), np.full(3, 0.1), np.full(3, 0.1), np.full(32, 0.03)]
+
+
+def _agree(a, ref):
+    np.testing.assert_allclose(a, ref, rtol=1e-10, atol=1e-13 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("config", ["paper", "padfield"])  # padfield: tailplane and fin too
+@pytest.mark.parametrize("condition", ["hover", "level:80kt"])
+def test_periodic_derivatives_agree_on_random_states(config, condition):
+    p = load_helicopter(config)
+    r = trim.trim(p, condition)
+    rng = np.random.default_rng(11)
+    lam_trim = r.inflow["lambda0"]
+    for _ in range(12):
+        x = r.x_trim + rng.normal(size=41) * _SCALE
+        u = r.u_trim + rng.normal(size=4) * 0.03
+        psi = rng.uniform(-10.0, 200.0)
+        guess = lam_trim + rng.normal() * 2.0
+        ev = model.evaluate(p, x, u, np.array([psi]), average=False, lambda_guess=guess)
+        xd, lam = fast.periodic_derivatives(p, x, u, psi, guess)
+        _agree(xd, ev.xdot[0])
+        assert lam == pytest.approx(ev.lambda0[0], rel=1e-10)
+        assert np.abs(ev.xdot[0]).max() > 1.0  # a real, non-trivial comparison
+
+
+@pytest.mark.parametrize(
+    "dw, dtheta0", [(-12.0, 0.0), (12.0, 0.0), (0.0, -0.35), (-9.0, -0.15)]
+)  # climb, descent, negative thrust, climb with upwash
+def test_agreement_off_trim_inflow(dw, dtheta0):
+    p = load_helicopter("paper")
+    r = trim.trim(p, "hover")
+    x = r.x_trim.copy()
+    x[1:3] += [-10.0, dw]  # drifting sideways as in the example-1 study
+    u = r.u_trim + np.array([dtheta0, 0, 0, 0])
+    ev = model.evaluate(p, x, u, np.array([1.3]), average=False, lambda_guess=11.0)
+    xd, lam = fast.periodic_derivatives(p, x, u, 1.3, 11.0)
+    _agree(xd, ev.xdot[0])
+    assert lam == pytest.approx(ev.lambda0[0], rel=1e-10)
+
+
+@pytest.mark.parametrize("condition", ["hover", "level:80kt"])
+def test_plant_trajectories_agree(condition):
+    p = load_helicopter("paper")
+    r = trim.trim(p, condition)
+    a = NonlinearPlant(p, r, backend="numpy")
+    b = NonlinearPlant(p, r, backend="numba")
+    assert b.backend == "numba" and a.backend == "numpy"
+    for k in range(27):  # 1 s with a varying input
+        u = r.u_trim + 0.02 * np.sin(0.2 * k + np.arange(4))
+        a.step(u)
+        b.step(u)
+    dev = np.abs(a.deviation)
+    assert dev[0:3].max() > 0.1  # the inputs really move the aircraft
+    np.testing.assert_allclose(b.state, a.state, rtol=1e-10, atol=1e-10 * dev.max())
+    assert b.evaluations == a.evaluations == 27 * 16
+
+
+def test_compiled_path_raises_model_errors():
+    p = load_helicopter("paper")
+    r = trim.trim(p, "hover")
+    x = r.x_trim.copy()
+    x[3] = np.nan
+    with pytest.raises(ModelError, match="not finite"):
+        fast.periodic_derivatives(p, x, r.u_trim, 0.0, 10.0)
+    plant = NonlinearPlant(p, r, backend="numba")
+    plant.perturb(np.r_[np.zeros(7), 1.6, np.zeros(33)])
+    with pytest.raises(ModelError, match="Euler-angle"):
+        plant.step(r.u_trim)
+    with pytest.raises(ModelError, match="backend"):
+        NonlinearPlant(p, r, backend="fortran")

@@ -47,6 +47,12 @@ class NonlinearPlant:
         if backend == "numba" and not fast.AVAILABLE:
             raise ModelError("backend: 'numba' requested but numba is not installed")
         self.backend = "numba" if backend != "numpy" and fast.AVAILABLE else "numpy"
+        if self.backend == "numba":  # load (or compile) the machine code now, not in the loop
+            x0 = np.ascontiguousarray(trim_result.x_trim, dtype=float)
+            u0 = np.ascontiguousarray(trim_result.u_trim, dtype=float)
+            lam0 = float(trim_result.inflow["lambda0"])
+            fast.rk4_substep(x0, u0, 0.0, 1e-3, lam0, np.empty(N_STATES), *fast.pack(params))
+            fast.domain_ok(x0, MAX_PITCH_ATTITUDE, MAX_BLADE_ANGLE, 1.0)
         self.params = params
         self.trim = trim_result
         self.substeps = int(substeps)

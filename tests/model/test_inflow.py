@@ -157,3 +157,27 @@ def test_plant_raises_a_clear_error_outside_the_domain(params, hover, backend):
     plant.perturb(np.r_[np.zeros(9), 1.5, np.zeros(31)])
     with pytest.raises(ModelError, match="beta_0"):
         plant.step(hover.u_trim)
+
+
+def test_periodic_model_inflow_over_a_random_envelope(params, hover):
+    """Climb/descent/sideways up to 30 m/s, collective -0.2..0.5 rad, random guesses: eq. 11 is
+    always solved (the compiled evaluator when numba is present, else the numpy model)."""
+    from heli_plant_node import fast
+
+    rng = np.random.default_rng(3)
+    n = 200 if fast.AVAILABLE else 20
+    for _ in range(n):
+        x = hover.x_trim.copy()
+        x[0:3] = rng.uniform(-30, 30, 3)
+        x[3:6] = rng.normal(size=3) * 0.2
+        x[9:] += rng.normal(size=32) * 0.03
+        u = hover.u_trim.copy()
+        u[0] = rng.uniform(-0.2, 0.5)
+        psi, guess = rng.uniform(0, 7), rng.uniform(-20, 30)
+        if fast.AVAILABLE:
+            xd, lam = fast.periodic_derivatives(params, x, u, psi, guess)
+            ev = model.evaluate(params, x, u, np.array([psi]), False, lambda_fixed=lam)
+            assert np.isfinite(xd).all()
+        else:
+            ev = model.evaluate(params, x, u, np.array([psi]), False, lambda_guess=guess)
+        assert _eq11_error(params, x, ev) < 1e-10

@@ -10,8 +10,8 @@ substep of :class:`simulate.NonlinearPlant` in one call.  Every line follows a n
 - blade kinematics (eqs. 1, 2, 8): rotor.kinematics (rotating-basis position, velocity, rest
   acceleration, Jacobian d p / d q of each of the 9 Gauss points of each blade);
 - strip aerodynamics (eqs. 4-7): rotor.AeroContext;
-- inflow (eqs. 10-11): inflow.wake_skew and inflow.solve_momentum, the same bracketed
-  secant / Illinois iteration in scalar form;
+- inflow (eqs. 10-11): inflow.wake_skew and inflow.solve_momentum, the same safeguarded
+  secant / bisection iteration in scalar form;
 - mass matrix and right-hand side: model._assemble (sum over points of dm G^T G and G^T f, by
   blocks of G = [I, -[r x], dr/dq]), fuselage (fuselage.fuselage_loads), tail (tail.tail_loads),
   gravity and Euler kinematics (rigid_body); the 22 x 22 system is symmetric positive definite
@@ -162,19 +162,22 @@ def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny
                    qdr, prm, f_rot)  # fmt: skip
     if not math.isfinite(fp):
         return xp, 2
-    lo, flo, hi, fhi = -np.inf, 0.0, np.inf, 0.0
+    lo, hi = -np.inf, np.inf
     for xs, fs in ((xp, fp), (x, f)):
         if fs > 0.0 and xs > lo:
-            lo, flo = xs, fs
+            lo = xs
         if fs < 0.0 and xs < hi:
-            hi, fhi = xs, fs
-    side = 0.0
+            hi = xs
     expand = 0.5 * (abs(x) + 1.0)
+    d = np.inf
+    e = np.inf
     if f == 0.0:
         return x, 0
     for _ in range(200):
         both = math.isfinite(lo) and math.isfinite(hi)
         sec = x - f * (x - xp) / (f - fp) if f != fp else np.nan
+        if abs(sec - x) < tol_rel * (1.0 + abs(x)):
+            return sec, 0
         towards = 1.0 if math.isfinite(lo) else -1.0
         step = np.nan
         if math.isfinite(sec):
@@ -184,31 +187,27 @@ def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny
         if abs(step) >= expand:
             expand = 2.0 * expand
         if both:
-            falsi = hi - fhi * (hi - lo) / (fhi - flo)
-            new = falsi if (falsi > lo and falsi < hi) else 0.5 * (lo + hi)
+            if sec > lo and sec < hi and abs(sec - x) < 0.5 * abs(e):
+                new = sec
+                e = d
+            else:
+                new = 0.5 * (lo + hi)
+                e = new - x
         else:
             new = x + step
+        d = new - x
         fn = _residual(new, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta,
                        coscyc, qdr, prm, f_rot)  # fmt: skip
         if not math.isfinite(fn):
             return new, 2
         tol = tol_rel * (1.0 + abs(new))
         done = abs(new - x) < tol or fn == 0.0
-        if both:
-            if fn > 0.0:
-                if side > 0:
-                    fhi = 0.5 * fhi
-                side = 1.0
-            elif fn < 0.0:
-                if side < 0:
-                    flo = 0.5 * flo
-                side = -1.0
         xp, fp = x, f
         x, f = new, fn
         if f > 0.0 and x > lo:
-            lo, flo = x, f
+            lo = x
         if f < 0.0 and x < hi:
-            hi, fhi = x, f
+            hi = x
         if math.isfinite(lo) and math.isfinite(hi) and hi - lo < tol:
             done = True
         if done:

@@ -26,7 +26,7 @@ lambda_0 -> -infinity and to -infinity as lambda_0 -> +infinity, so a root exist
 sign (negative thrust gives an upwash, lambda_0 < 0).  The solve starts from the previous value
 (the plant warm-starts with the last lambda_0, trim and linearisation from the hover momentum
 value), brackets the root nearest to it by expanding steps, then refines by secant steps kept
-inside the bracket with bisection as the fallback, so it always converges (to 1e-12 relative).
+inside the bracket with Brent's bisection safeguard, so it always converges (to 1e-12 relative).
 Where eq. 11 has several roots -- only in steep descent, u^2 + v^2 < w^2 / 8 and
 0 < lambda_0 < w, the vortex-ring state where momentum theory itself is invalid -- this follows
 the branch continuous with hover (normal working state) until it folds, then jumps to the
@@ -68,10 +68,14 @@ def solve_momentum(
 ) -> tuple[np.ndarray, int]:
     """Roots of the residual f(lambda_0), positive below and negative above the root.
 
-    Vectorised over cases.  Phase 1 (no sign change seen yet): secant steps from ``guess``,
-    limited to +-0.5 (|lambda_0| + 1) and forced towards the side where the root must lie, the
-    limit doubling on every full-length step, until the root is bracketed.  Phase 2: Illinois
-    (modified regula falsi) on the bracket, which never leaves it and converges superlinearly.
+    Vectorised over cases.  Secant steps on the last two iterates, safeguarded as in Brent's
+    method: while no sign change has been seen (one-sided), a step is limited to
+    +-0.5 (|lambda_0| + 1), forced towards the side where the root must lie, and the limit
+    doubles on every full-length step, so the root is bracketed after finitely many steps; once
+    bracketed, a secant step is accepted only if it stays strictly inside the bracket and is
+    shorter than half the step before last (or below the tolerance: converged), otherwise the
+    bracket is bisected.  Steps thus halve
+    at least every second iteration: it always terminates, in 3-5 iterations from a warm start.
     Returns (lambda_0, iterations); raises ModelError if the residual is not finite (a state
     outside the model's domain).
     """
@@ -80,12 +84,13 @@ def solve_momentum(
     f = _finite(residual(x), x)
     x_prev = x * (1.0 + 1e-3) + 1e-3  # secant partner (as the previous solver)
     f_prev = _finite(residual(x_prev), x_prev)
-    lo, flo = np.full(n, -np.inf), np.zeros(n)  # f(lo) > 0
-    hi, fhi = np.full(n, np.inf), np.zeros(n)  # f(hi) < 0
+    lo = np.full(n, -np.inf)  # f(lo) > 0
+    hi = np.full(n, np.inf)  # f(hi) < 0
     for xs, fs in ((x_prev, f_prev), (x, f)):
-        _tighten(xs, fs, lo, flo, hi, fhi)
-    side = np.zeros(n)  # Illinois: +1 if lo moved last, -1 if hi moved last
+        _tighten(xs, fs, lo, hi)
     expand = 0.5 * (np.abs(x) + 1.0)
+    d = np.full(n, np.inf)  # last step and the one before (Brent's safeguard)
+    e = np.full(n, np.inf)
     active = f != 0.0
     it = 0
     for it in range(1, MAX_ITER + 1):  # noqa: B007 (it is reported)
@@ -94,31 +99,32 @@ def solve_momentum(
         both = np.isfinite(lo) & np.isfinite(hi)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             sec = x - f * (x - x_prev) / (f - f_prev)
-            falsi = hi - fhi * (hi - lo) / (fhi - flo)
-        # phase 1: limited secant towards the open side
+        tiny = active & (np.abs(sec - x) < TOL * (1.0 + np.abs(x)))
+        if tiny.any():  # converged: take the last step without another evaluation
+            x = np.where(tiny, sec, x)
+            active &= ~tiny
+            if not active.any():
+                break
+        # one-sided: limited secant towards the open side
         towards = np.where(np.isfinite(lo), 1.0, -1.0)  # only lo (f > 0) known: root above
-        step = np.clip(sec - x, -expand, expand)
+        step = np.where(np.isfinite(sec), np.clip(sec - x, -expand, expand), np.nan)
         wrong = ~np.isfinite(step) | (np.sign(step) != towards)
         step = np.where(wrong, towards * expand, step)
         expand = np.where(np.abs(step) >= expand, 2.0 * expand, expand)
-        # phase 2: Illinois inside the bracket (bisection if rounding put it outside)
-        inside = (falsi > lo) & (falsi < hi)
-        two = np.where(inside, falsi, 0.5 * (lo + hi))
+        # bracketed: the secant step if inside and short enough, else bisection
+        accept = (sec > lo) & (sec < hi) & (np.abs(sec - x) < 0.5 * np.abs(e))
+        two = np.where(accept, sec, 0.5 * (lo + hi))
         new = np.where(active, np.where(both, two, x + step), x)
+        e = np.where(both & active, np.where(accept, d, new - x), e)
+        d = np.where(active, new - x, d)
         f_new = _finite(residual(new), new)
         tol = TOL * (1.0 + np.abs(new))
         done = (np.abs(new - x) < tol) | (f_new == 0.0)
-        # Illinois: halve the retained end's residual when the same end is kept twice
-        moved_lo = both & active & (f_new > 0.0)
-        moved_hi = both & active & (f_new < 0.0)
-        fhi = np.where(moved_lo & (side > 0), 0.5 * fhi, fhi)
-        flo = np.where(moved_hi & (side < 0), 0.5 * flo, flo)
-        side = np.where(moved_lo, 1.0, np.where(moved_hi, -1.0, side))
         x_prev = np.where(active, x, x_prev)
         f_prev = np.where(active, f, f_prev)
         x = new
         f = np.where(active, f_new, f)
-        _tighten(np.where(active, x, np.nan), f, lo, flo, hi, fhi)
+        _tighten(np.where(active, x, np.nan), f, lo, hi)
         done |= np.isfinite(lo) & np.isfinite(hi) & (hi - lo < tol)
         active &= ~done
     else:
@@ -129,12 +135,12 @@ def solve_momentum(
     return x, it
 
 
-def _tighten(x, f, lo, flo, hi, fhi) -> None:
+def _tighten(x, f, lo, hi) -> None:
     """Move the bracket ends in place to the new points (NaN x: no change)."""
     pos = (f > 0.0) & (x > lo)
     neg = (f < 0.0) & (x < hi)
-    lo[pos], flo[pos] = x[pos], f[pos]
-    hi[neg], fhi[neg] = x[neg], f[neg]
+    lo[pos] = x[pos]
+    hi[neg] = x[neg]
 
 
 def _finite(f: np.ndarray, x: np.ndarray) -> np.ndarray:

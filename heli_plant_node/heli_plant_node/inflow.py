@@ -27,11 +27,13 @@ sign (negative thrust gives an upwash, lambda_0 < 0).  The solve starts from the
 (the plant warm-starts with the last lambda_0, trim and linearisation from the hover momentum
 value), brackets the root nearest to it by expanding steps, then refines by secant steps kept
 inside the bracket with Brent's bisection safeguard, so it always converges (to 1e-12 relative).
-Where eq. 11 has several roots -- only in steep descent, u^2 + v^2 < w^2 / 8 and
-0 < lambda_0 < w, the vortex-ring state where momentum theory itself is invalid -- this follows
-the branch continuous with hover (normal working state) until it folds, then jumps to the
-windmill branch.  Momentum theory is not a model of the vortex ring state (Padfield 2007,
-sec. 3.2.1; Johnson 1980): results there are qualitative only.
+Eq. 11's right-hand side lambda_0 sqrt(u^2 + v^2 + (lambda_0 - w)^2) is increasing in lambda_0
+unless u^2 + v^2 < w^2 / 8 (steep descent, w > 0), where it falls on part of
+w/2 < lambda_0 < w: only there can eq. 11 have several roots (the vortex-ring state, where
+momentum theory itself is invalid).  Warm-started, the solve then follows the branch continuous
+with hover (normal working state, lambda_0 > w in axial descent) until it folds, then jumps to
+the windmill-brake branch (tests/model/test_inflow.py).  Momentum theory is not a model of the
+vortex-ring state (Padfield 2007, sec. 3.2.1; Johnson 1980): results there are qualitative only.
 """
 
 from __future__ import annotations

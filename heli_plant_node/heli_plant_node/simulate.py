@@ -15,8 +15,8 @@ speed Omega R (advance ratio > 1: reverse flow over most of the disc, which the 
 not treat).  The inflow solve itself always converges (inflow.solve_momentum).
 
 Back-ends.  ``backend="auto"`` (default) uses the numba-compiled evaluator of fast.py (the same
-equations, 1e-12 agreement, ~30x faster) when numba is installed, else the numpy model;
-``"numpy"`` forces the reference model.evaluate, ``"numba"`` requires numba.
+equations, 1e-12 agreement, ~100x faster: tools/bench_model.py) when numba is installed, else
+the numpy model; ``"numpy"`` forces the reference model.evaluate, ``"numba"`` requires numba.
 """
 
 from __future__ import annotations

@@ -154,6 +154,7 @@ class PlantNode(HeliNode):
         self.command: np.ndarray | None = None  # command stamped t_k, once received
         self.held = _initial_command(self.harness)  # what a missed deadline keeps applying
         self.missed = 0
+        self.published = 0  # measurements published (ticks started)
         self.rejected = 0
         self.last_rejection = ""
         self.latencies_s: list[float] = []
@@ -215,6 +216,7 @@ class PlantNode(HeliNode):
         self._rest = (stamp, self.harness.plant.state.copy(), self.k)
         self.sent_wall = time.monotonic()
         self.pub_meas.publish(msg)
+        self.published += 1
         if self.lockstep:
             self._publish_rest()
 
@@ -373,6 +375,7 @@ class PlantNode(HeliNode):
             "rate": self.params["rate"],
             "ticks": self.k,
             "ticks_planned": self.n_ticks,
+            "measurements_published": self.published,
             "finished": self.finished,
             "dt_s": self.dt,
             "sim_time_s": self.k * self.dt,

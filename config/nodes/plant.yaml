@@ -12,5 +12,6 @@ heli_plant:
     recording: false          # also wait for a recorder (the launcher sets this)
     startup_timeout_s: 60.0   # give up when the peers have not come by then
     command_timeout_s: 10.0   # lockstep: give up when the command for t_k does not come
+    max_speed: 0.0            # lockstep: at most N x real time (0 = as fast as the stack goes)
     stats_file: ""            # write a JSON run summary (ticks, missed deadlines, latency) here
     diagnostics_every: 27     # /diagnostics every N ticks (27 = once per simulated second; 0 = never)

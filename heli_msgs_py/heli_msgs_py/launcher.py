@@ -1,7 +1,8 @@
 """Run a scenario through the ROS 2 node stack: ``heli launch SCENARIO --out DIR``.
 
-    heli launch SCENARIO.yaml --out DIR [--lockstep | --rate R] [--duration S] [--seed N]
-                [--params-file FILE] [--domain-id N] [--no-record] [--no-plots] [--json]
+    heli launch SCENARIO.yaml --out DIR [--lockstep [--max-speed X] | --rate R] [--duration S]
+                [--seed N] [--params-file FILE] [--domain-id N] [--no-record] [--no-plots]
+                [--overwrite] [--json]
     python -m heli_msgs_py.launcher ...   (or this file as a script: the same)
 
 What it does (the ROS ``launch`` package is not on PyPI, so this is our own, small launcher):
@@ -105,6 +106,7 @@ class LaunchOptions:
     mode: str = "lockstep"
     rate: float = 1.0
     duration: float = 0.0
+    max_speed: float = 0.0  #: lockstep cap, x real time (0 = none)
     seed: int = -1
     params_files: tuple[Path, ...] = ()
     domain_id: int | None = None
@@ -124,6 +126,8 @@ class LaunchOptions:
             raise LaunchError(f"mode {self.mode!r}: use lockstep or realtime")
         if not (math.isfinite(self.rate) and self.rate > 0):
             raise LaunchError(f"--rate {self.rate}: must be a number > 0")
+        if not (math.isfinite(self.max_speed) and self.max_speed >= 0):
+            raise LaunchError(f"--max-speed {self.max_speed}: must be >= 0 (0 = no cap)")
         if not (math.isfinite(self.duration) and self.duration >= 0):
             raise LaunchError(f"--duration {self.duration}: must be >= 0 (0 = the scenario's)")
         for f in self.params_files:
@@ -248,6 +252,7 @@ class Launch:
                 "mode": opts.mode,
                 "rate": float(opts.rate),
                 "duration": float(opts.duration),
+                "max_speed": float(opts.max_speed),
                 "seed": int(opts.seed),
                 "startup_timeout_s": float(opts.startup_timeout_s),
                 "stats_file": str((out / "plant_stats.json").resolve()),
@@ -565,6 +570,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--duration", type=float, default=0.0, help="simulated seconds (default: the scenario's)"
     )
+    p.add_argument(
+        "--max-speed",
+        type=float,
+        default=0.0,
+        help="lockstep: at most this many times real time (default: as fast as it goes)",
+    )
     p.add_argument("--seed", type=int, default=-1, help="noise seed (default: the scenario's)")
     p.add_argument(
         "--params-file",
@@ -603,6 +614,7 @@ def options_from_args(args: argparse.Namespace) -> LaunchOptions:
         mode="realtime" if args.rate is not None else "lockstep",
         rate=float(args.rate) if args.rate is not None else 1.0,
         duration=args.duration,
+        max_speed=args.max_speed,
         seed=args.seed,
         params_files=tuple(args.params_file),
         domain_id=args.domain_id,

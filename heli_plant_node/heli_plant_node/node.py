@@ -90,6 +90,13 @@ class PlantNode(HeliNode):
             "lockstep: give up when the command for t_k has not come by then",
             positive,
         ),
+        ParamSpec(
+            "max_speed",
+            0.0,
+            "lockstep: at most this many times real time (0 = as fast as the stack goes); a cap "
+            "keeps a slow recorder on a busy machine from falling behind",
+            non_negative,
+        ),
         ParamSpec("stats_file", "", "write a JSON run summary here at exit ('' = none)"),
         ParamSpec(
             "diagnostics_every",
@@ -282,6 +289,12 @@ class PlantNode(HeliNode):
         if not self.awaiting:
             if self.k == 0 and not self.params["wait_for_peers"]:
                 self.run_wall_start = time.monotonic()
+            cap = self.params["max_speed"]
+            if cap > 0 and self.k > self.timed_from_tick:
+                due = self.run_wall_start + (self.k - self.timed_from_tick) * self.dt / cap
+                if time.monotonic() < due:
+                    executor.spin_once(timeout_sec=min(0.05, due - time.monotonic()))
+                    return
             self._publish_tick()
         executor.spin_once(timeout_sec=0.05)
         if self.command is not None:

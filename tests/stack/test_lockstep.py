@@ -44,6 +44,8 @@ def test_lockstep_run_reproduces_study_and_recording(
             "--out",
             str(out),
             "--lockstep",
+            "--max-speed",  # the run's speed is the benchmark's business; capped, the recorder
+            "10",  # keeps up even on a busy machine
             "--duration",
             str(DURATION),
             "--no-plots",

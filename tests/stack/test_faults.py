@@ -19,7 +19,7 @@ pytest.importorskip("rosbags")
 
 #: Long enough that the run is still going when the test strikes.
 DURATION = 120.0
-DT_NS = 1e9 / 27.0
+DT = 1.0 / 27.0  # the tick of example 1 (Omega = 27 rad/s)
 
 
 def _start(out: Path, env: dict[str, str], *mode: str) -> subprocess.Popen:
@@ -39,7 +39,10 @@ def _running(out: Path) -> bool:
 
 
 def _grid(n: int) -> np.ndarray:
-    return np.array([round(k * DT_NS) for k in range(n)], dtype=np.int64)
+    """The stamps of ticks 0..n-1, computed as the plant does (t_k = k dt, rounded to ns)."""
+    from heli_msgs_py.convert import seconds_to_ns
+
+    return np.array([seconds_to_ns(k * DT) for k in range(n)], dtype=np.int64)
 
 
 def _check_recording(bag: Path, published: int, complete: bool) -> dict[str, int]:
@@ -75,7 +78,8 @@ def test_killing_the_mpc_node_ends_the_launch_naming_it(
     tmp_path: Path, ros_env: dict[str, str]
 ) -> None:
     out = tmp_path / "run"
-    proc = _start(out, ros_env)
+    # lockstep (the plant then blocks waiting for the dead MPC), capped at 10x real time
+    proc = _start(out, ros_env, "--lockstep", "--max-speed", "10")
     try:
         wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
         first = ""
@@ -98,9 +102,8 @@ def test_killing_the_mpc_node_ends_the_launch_naming_it(
     assert "node heli_mpc died (killed by SIGKILL)" in rest
     stats = json.loads((out / "plant_stats.json").read_text())
     assert not stats["finished"]
-    # lockstep at full speed may outrun the recorder on a busy machine (see the report), so
-    # completeness is the real-time test's business; here: readable, ends where the plant did
-    _check_recording(out / "bag", _published(stats), complete=False)
+    # readable, every tick up to the kill, ending where the plant stopped
+    _check_recording(out / "bag", _published(stats), complete=True)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["dead_node"] == "heli_mpc"
     # the others were stopped cleanly (SIGINT), not killed

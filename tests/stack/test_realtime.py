@@ -56,7 +56,10 @@ def test_real_time_launch_counts_every_tick(tmp_path: Path, ros_env: dict[str, s
     m_stamps, _ = joint_array(bag["/heli/measurement"])
     c_stamps, _ = joint_array(bag["/heli/command"])
     r_stamps, _ = joint_array(bag["/heli/reference"])
-    expected = np.array([round(k / 27.0 * 1e9) for k in range(n)], dtype=np.int64)
+    from heli_msgs_py.convert import seconds_to_ns
+
+    dt = 1.0 / 27.0
+    expected = np.array([seconds_to_ns(k * dt) for k in range(n)], dtype=np.int64)
     for stamps in (s_stamps, m_stamps, r_stamps):
         np.testing.assert_array_equal(stamps, expected)
     # the MPC answered every measurement (late answers are recorded, but not applied)

@@ -5,15 +5,17 @@ study's ``build_controller(scenario)``, the same object the in-process study use
 :mod:`heli_msgs_py.convert`. This node pairs inputs, holds parameters and wires callbacks.
 
 Pairing: a measurement z_k (stamp t_k) is solved together with the reference stamped t_k (the
-reference node answers every measurement, see heli_reference_node.node), so the command uses
-r(t_k) deterministically. Should the reference not come within ``reference_wait_s`` (wall time;
+reference node publishes r(t_k) one tick ahead, see heli_reference_node.node), so the command
+uses r(t_k) deterministically. Should the reference not come within ``reference_wait_s`` (wall time;
 a stopped reference node), the newest earlier reference is used and the diagnostics say
 ``reference_stale``. The command is stamped with the measurement's stamp.
 
 Bad input: a measurement with a wrong name list, a wrong length or a non-finite entry is
 rejected (convert.parse_measurement says why) and counted; the node answers its stamp with the
 last command it sent (the hold: the plant keeps applying the same input), publishes diagnostics
-that say ``held`` with the reason, and keeps running.
+that say ``held`` with the reason, and keeps running. A rejected message never reaches the
+controller, so its estimate and tick count are untouched (in a turn, where the trim heading
+advances with the controller's tick, a rejected plant tick leaves it one tick behind).
 
 Run-time tuning: the MPC weights and limits (:data:`TUNABLE`) are ROS parameters initialised from
 the scenario; ``ros2 param set`` (or a SetParameters service call) goes through

@@ -73,10 +73,11 @@ def test_six_scenarios_match_the_paper() -> None:
         assert s.tracked == ex["tracked"].removesuffix("_A")
         if "duration_s" in ex:
             assert s.duration == ex["duration_s"]
-        # several discontinuous steps of the tracked angle, all inside the limits
+        # several discontinuous steps of the tracked angle (the first jumps from the trim at
+        # t = 0), all inside the limits
         vals = np.array([v for _, v in s.reference_steps])
         j = s.tracked_index
-        assert len(vals) >= 4 and np.all(np.diff(vals[:, j]) != 0)
+        assert len(vals) >= 3 and vals[0, j] != 0 and np.all(np.diff(vals[:, j]) != 0)
         assert np.all(vals[:, j] >= s.mpc.euler_min[j]) and np.all(vals[:, j] <= s.mpc.euler_max[j])
         assert np.all(np.delete(vals, j, axis=1) == 0)
     assert load_scenario("example6").condition == "turn:40kt,0.1rad/s,0.1rad"

@@ -51,9 +51,8 @@ def test_nominal_examples_follow_each_step(results, n: int) -> None:
     assert follows_each_step(results[n].metrics) == []
 
 
-@pytest.mark.xfail(strict=True, reason="example 6 with the paper's Hu = 1 does not follow the "
-                   "steps on our model (it does with Hu = 2, see the next test)")
 def test_example6_follows_each_step(results) -> None:
+    # Hu = 1 (eq. 33) follows steps 1.2 s apart (example6.yaml explains the spacing).
     assert follows_each_step(results[6].metrics) == []
 
 

@@ -21,8 +21,12 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 
+# Benchmarks print figures (no pass/fail): the model, the MPC step against cvxpy, the ROS stack.
 bench: $(STAMP)
-	$(PY) tools/bench_all.py
+	$(PY) tools/bench_model.py
+	$(PY) tools/bench_mpc.py
+	$(PY) tools/bench_recorder.py
+	$(PY) tools/bench_stack.py
 
 clean:
 	rm -rf build install log runs .pytest_cache

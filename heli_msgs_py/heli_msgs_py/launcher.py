@@ -91,6 +91,9 @@ STACK: tuple[NodeSpec, ...] = (
 )
 PLANT = "heli_plant"
 RECORDER = "heli_recorder"
+#: SIGINT grace of a node: longer than its exit flush (node_base.FLUSH_TIMEOUT_S, 10 s), which
+#: waits for a lagging recorder to acknowledge everything published.
+STOP_GRACE_S = 15.0
 
 
 class LaunchError(Exception):
@@ -120,8 +123,14 @@ class LaunchOptions:
     #: default: measured without a clear effect here. The recorder always runs at normal
     #: priority (it must not fall behind).
     background_nice: int = 0
+    #: the recorder's executor: events (rclpy's EventsExecutor where available) | single
+    recorder_executor: str = "events"
 
     def __post_init__(self) -> None:
+        if self.recorder_executor not in ("events", "single"):
+            raise LaunchError(
+                f"--recorder-executor {self.recorder_executor!r}: use events or single"
+            )
         if self.mode not in ("lockstep", "realtime"):
             raise LaunchError(f"mode {self.mode!r}: use lockstep or realtime")
         if not (math.isfinite(self.rate) and self.rate > 0):
@@ -214,10 +223,12 @@ class Launch:
         self.children: dict[str, Child] = {}
         self.signalled: str | None = None
         self.recorder_closed = ""
+        self.scenario_arg = opts.scenario
 
     # -- preparation -------------------------------------------------------------------------
     def prepare(self) -> tuple[Any, dict[str, Path]]:
-        """Validate the scenario, create the output tree, write the parameter files."""
+        """Validate the scenario, create the output tree, write the parameter files (sets
+        ``self.scenario_arg``: the scenario name, or the file's absolute path)."""
         opts = self.opts
         try:
             scenario = apply_overrides(load_checked(opts.scenario), opts.duration, opts.seed)
@@ -226,6 +237,7 @@ class Launch:
         scenario_arg = opts.scenario
         if Path(opts.scenario).is_file():
             scenario_arg = str(Path(opts.scenario).resolve())
+        self.scenario_arg = scenario_arg
         out = opts.out
         bag = out / "bag"
         if bag.exists():
@@ -310,11 +322,15 @@ class Launch:
         self.children[name] = child
         return child
 
-    def _start_recorder(self, env: dict[str, str]) -> Child:
+    def _start_recorder(self, env: dict[str, str], scenario_arg: str) -> Child:
         from heli_msgs_py.recorder import recorder_command
 
+        # custom_data scenario=...: `heli mcap plot DIR` finds the scenario without --scenario
+        extra = ["--custom", f"scenario={scenario_arg}"]
+        extra += ["--executor", self.opts.recorder_executor]
         child = self._spawn(
-            RECORDER, recorder_command(self.opts.out / "bag"), env, capture_stdout=True
+            RECORDER, recorder_command(self.opts.out / "bag", extra=extra), env,
+            capture_stdout=True,
         )
         deadline = time.monotonic() + self.opts.startup_timeout_s
         while time.monotonic() < deadline:
@@ -330,7 +346,7 @@ class Launch:
             time.sleep(0.02)
         raise LaunchError(f"the recorder did not get ready within {self.opts.startup_timeout_s} s")
 
-    def _stop(self, names: Sequence[str], grace_s: float = 5.0) -> None:
+    def _stop(self, names: Sequence[str], grace_s: float = STOP_GRACE_S) -> None:
         """SIGINT, then SIGTERM, then SIGKILL; each stage waits ``grace_s`` at most."""
         live = [self.children[n] for n in names if n in self.children]
         for sig, wait in ((signal.SIGINT, grace_s), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
@@ -388,7 +404,7 @@ class Launch:
         )
         try:
             if opts.record:
-                self._start_recorder(env)
+                self._start_recorder(env, self.scenario_arg)
             for spec in STACK:
                 argv = [
                     sys.executable,
@@ -602,6 +618,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=0.0,
         help="seconds for the whole run (default: from the duration)",
     )
+    p.add_argument(
+        "--recorder-executor",
+        choices=("events", "single"),
+        default="events",
+        help="the recorder's rclpy executor (default events: EventsExecutor where available)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     return p
 
@@ -624,6 +646,7 @@ def options_from_args(args: argparse.Namespace) -> LaunchOptions:
         startup_timeout_s=args.startup_timeout,
         timeout_s=args.timeout,
         quiet=args.json,
+        recorder_executor=args.recorder_executor,
     )
 
 

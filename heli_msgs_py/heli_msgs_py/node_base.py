@@ -18,7 +18,6 @@ with the number the stack's topology expects.
 from __future__ import annotations
 
 import array
-import contextlib
 import math
 import signal
 import sys
@@ -119,6 +118,9 @@ class StartupGate:
             self.opened = True
         return self.opened
 
+
+#: How long a node waits at exit for its subscribers to acknowledge what it published.
+FLUSH_TIMEOUT_S = 10.0
 
 #: Parameters of every node of the stack.
 COMMON_PARAMS: tuple[ParamSpec, ...] = (
@@ -310,16 +312,30 @@ class HeliNode(Node):
     def exit_code(self) -> int:
         return self._exit_code
 
-    def flush(self, timeout_s: float = 2.0) -> None:
-        """Wait until reliable subscribers acknowledged what was published (best effort)."""
+    def flush(self, timeout_s: float = FLUSH_TIMEOUT_S) -> list[str]:
+        """Wait until every reliable subscriber acknowledged what was published; returns the
+        topics still unacknowledged at ``timeout_s`` (logged as a warning).
+
+        This is what keeps a lagging reader's recording complete: the samples it has not got
+        yet live only in this process's writer history, so exiting earlier loses them. Fast
+        DDS repairs a lagging reader on its heartbeat (every 3 s once nothing new is written),
+        hence a timeout of several heartbeats."""
         deadline = time.monotonic() + timeout_s
+        late = []
         for pub in self._own_publishers:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            # best effort: a publisher without reliable subscribers returns at once
-            with contextlib.suppress(Exception):
-                pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+            left = max(0.0, deadline - time.monotonic())
+            try:  # a publisher without reliable subscribers returns at once
+                acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+            except Exception:  # best effort at exit
+                acked = True
+            if not acked:
+                late.append(pub.topic_name)
+        if late:
+            self.get_logger().warning(
+                f"exit: not acknowledged by every subscriber within {timeout_s:g} s: "
+                + ", ".join(late) + " (a lagging recorder misses the unacknowledged tail)"
+            )
+        return late
 
     def on_stop(self) -> None:
         """Hook called once before the node is destroyed (publish a final status here)."""

@@ -2,11 +2,20 @@
 
 API:
 
-- ``DATA_QOS``: reliable, keep_last 50, volatile -- state, measurement, reference, command,
-  diagnostics (publishers and subscribers alike).
-- ``CLOCK_QOS``: the ROS default profile (reliable, keep_last 10, volatile) that ``/clock``
-  publishers use; rclpy's time source itself subscribes best effort with depth 1, so ``/clock``
-  is no lockstep barrier.
+- ``DATA_QOS``: reliable, keep_last ``HISTORY_DEPTH`` (2000), volatile -- state, measurement,
+  reference, command, diagnostics (publishers and subscribers alike).
+- ``CLOCK_QOS``: what the plant publishes ``/clock`` with: the ROS default profile (reliable,
+  volatile) but keep_last ``HISTORY_DEPTH`` instead of 10; rclpy's time source itself subscribes
+  best effort with depth 1, so ``/clock`` is no lockstep barrier.
+- ``ROS_DEFAULT_QOS``: the ROS default profile (keep_last 10), for topics outside the table.
+
+Why so deep: a reliable keep_last writer drops a sample from its history once ``depth`` newer
+ones were written, acknowledged or not. A reader whose process is starved of CPU (the recorder on
+a busy 2-core machine) receives nothing meanwhile, and when it catches up the writer can no longer
+repair what it missed. In uncapped lockstep the stack runs ~500 ticks per wall second, so depth 50
+covered 0.1 s of lag (a 1 s pause of the recorder lost ~240 ticks of every topic); depth 2000
+covers ~4 s at that speed, ~74 s in real time. The cost: a ~1 KB message per slot, ~2 MB per
+per-tick publisher at most (keep_last history grows as it fills).
 - ``profile(topic) -> rclpy.qos.QoSProfile`` for a topic of the table (imports rclpy).
 - ``recorder_profile(topic, depth=...)``: what the recorder subscribes with (same reliability as
   the publishers, a deeper history so a busy recorder does not lose samples).
@@ -90,15 +99,19 @@ class QosSpec:
         }
 
 
-DATA_QOS = QosSpec(depth=50)
-CLOCK_QOS = QosSpec(depth=10)
+#: History depth of the stack's publishers (and of the recorder's subscriptions): see above.
+HISTORY_DEPTH = 2000
+DATA_QOS = QosSpec(depth=HISTORY_DEPTH)
+CLOCK_QOS = QosSpec(depth=HISTORY_DEPTH)
+#: The ROS default profile (reliable, keep_last 10, volatile).
+ROS_DEFAULT_QOS = QosSpec(depth=10)
 #: How rclpy's time source subscribes to /clock (for reference; not used by our publishers).
 CLOCK_SUBSCRIBER_QOS = QosSpec(depth=1, reliability="best_effort")
 
 PROFILES: dict[str, QosSpec] = {"data": DATA_QOS, "clock": CLOCK_QOS}
 
 #: Subscriber history depth of the recorder: several seconds of ticks at lockstep speed.
-RECORDER_DEPTH = 1000
+RECORDER_DEPTH = HISTORY_DEPTH
 
 
 def spec_for(topic: str) -> QosSpec:
@@ -106,7 +119,7 @@ def spec_for(topic: str) -> QosSpec:
     try:
         return PROFILES[spec(topic).qos]
     except KeyError:
-        return CLOCK_QOS  # the ROS default profile (reliable, keep_last 10, volatile)
+        return ROS_DEFAULT_QOS  # the ROS default profile (reliable, keep_last 10, volatile)
 
 
 def profile(topic: str) -> Any:

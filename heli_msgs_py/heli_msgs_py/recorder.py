@@ -12,7 +12,8 @@ exist, then records until SIGINT (Ctrl-C), SIGTERM or SIGHUP, ``--duration`` sec
 ``--idle-timeout`` seconds without a message (after the first one). On any of these it takes the
 messages already delivered (until 0.2 s pass without one, at most ``DRAIN_MAX_S`` = 10 s),
 closes the MCAP file (summary, statistics), writes ``metadata.yaml``, prints
-``CLOSED <dir> <n> messages (<why>)`` and exits 0; further signals are ignored while it closes.
+``CLOSED <dir> <n> messages (<why>), <executor> executor, CPU <s> s`` and exits 0; further
+signals are ignored while it closes.
 A publisher that dies does not disturb it; a SIGKILLed recorder leaves an unfinished file whose
 completed chunks ``heli mcap`` still reads. Exit status 2: bad arguments or an output
 directory that is not empty.
@@ -98,6 +99,7 @@ class BagWriter:
         self._channels: dict[int, dict[str, Any]] = {}
         self._first = 2**63 - 1
         self._last = 0
+        self.total = 0  #: messages written, all topics
         self.closed = False
 
     def add_topic(
@@ -145,6 +147,7 @@ class BagWriter:
             sequence=entry["seq"],
         )
         entry["count"] += 1
+        self.total += 1
         self._first = min(self._first, log_ns)
         self._last = max(self._last, log_ns)
 
@@ -224,7 +227,12 @@ class Recorder:
         topics: Iterable[tuple[str, str]] = RUN_TOPICS,
         depth: int = qos.RECORDER_DEPTH,
         custom_data: dict[str, str] | None = None,
+        message_info: bool = True,
     ) -> None:
+        """``message_info``: take the rmw message info with each message (log time = receive
+        time, publish time = the publisher's source time, as rosbag2); without it both are the
+        wall time at the callback. rclpy's EventsExecutor (Jazzy 7.1) cannot call callbacks
+        that take message info, so the recorder process turns it off with that executor."""
         from heli_msgs_py.topics import msg_class
 
         self.node = node
@@ -241,25 +249,32 @@ class Recorder:
         for (topic, type_name), cls in zip(topics, classes):
             channel: list[int] = []
             sub = node.create_subscription(
-                cls, topic, self._callback(channel), qos.recorder_profile(topic, depth), raw=True
+                cls, topic, self._callback(channel, message_info),
+                qos.recorder_profile(topic, depth), raw=True,
             )
             # Record under the resolved name (namespaces, --ros-args -r remappings), as rosbag2.
             channel.append(self.writer.add_topic(sub.topic_name, type_name, [qos.spec_for(topic)]))
             self._subs.append(sub)
 
-    def _callback(self, channel: list[int]) -> Any:
+    def _callback(self, channel: list[int], message_info: bool) -> Any:
         writer = self.writer
 
-        def on_message(data: bytes, info: Any) -> None:
+        def on_message_info(data: bytes, info: Any) -> None:
             if writer.closed or not channel:
                 return
-            cid = channel[0]
             recv = int(info.get("received_timestamp") or 0) or time.time_ns()
             sent = int(info.get("source_timestamp") or 0) or recv
-            writer.write(cid, data, recv, sent)
+            writer.write(channel[0], data, recv, sent)
             self.last_message_time = time.monotonic()
 
-        return on_message
+        def on_message(data: bytes) -> None:
+            if writer.closed or not channel:
+                return
+            now = time.time_ns()
+            writer.write(channel[0], data, now, now)
+            self.last_message_time = time.monotonic()
+
+        return on_message_info if message_info else on_message
 
     @property
     def counts(self) -> dict[str, int]:
@@ -290,6 +305,39 @@ def recorder_command(
     return cmd + list(extra)
 
 
+#: Most messages taken per wake-up of the recording loop before it checks its stop conditions.
+BURST = 500
+
+
+def make_executor(kind: str = "events") -> tuple[Any, bool]:
+    """(executor, whether it is an EventsExecutor): rclpy's EventsExecutor where this rclpy has
+    it and ``kind`` is ``events`` (callbacks dispatched from C++ events, no wait set rebuilt per
+    message), else the SingleThreadedExecutor."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    if kind == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+
+            return EventsExecutor(), True
+        except ImportError:
+            pass
+    return SingleThreadedExecutor(), False
+
+
+def take_burst(executor: Any, recorder: Recorder, timeout_s: float = 0.05) -> int:
+    """Wait up to ``timeout_s`` for a message, then take what is already queued without waiting
+    (at most ``BURST``); returns the number of messages written."""
+    writer = recorder.writer
+    start = writer.total
+    executor.spin_once(timeout_sec=timeout_s)
+    last = start
+    while writer.total != last and writer.total - start < BURST:
+        last = writer.total  # something came: take the rest of the queue
+        executor.spin_once(timeout_sec=0.0)
+    return writer.total - start
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The recorder's command line (ROS arguments after ``--ros-args`` are passed to rclpy)."""
     parser = argparse.ArgumentParser(
@@ -310,6 +358,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="custom_data of metadata.yaml (e.g. scenario=example1, read by `heli mcap plot`)",
     )
     parser.add_argument("--node-name", default="heli_recorder")
+    parser.add_argument(
+        "--executor", choices=("events", "single"), default="events",
+        help="events: rclpy's EventsExecutor where available (log time = callback time); "
+        "single: SingleThreadedExecutor (log/publish time = rmw receive/source time)",
+    )
     return parser
 
 
@@ -326,7 +379,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         signal.signal(sig, on_signal)
 
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
     from rclpy.utilities import remove_ros_args
 
@@ -344,12 +396,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     rclpy.init(args=["heli_recorder", *argv], signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node(args.node_name)
-    executor = SingleThreadedExecutor()
+    executor, events = make_executor(args.executor)
     executor.add_node(node)
     recorder: Recorder | None = None
     try:
         try:
-            recorder = Recorder(node, args.out, topics, custom_data=custom)
+            recorder = Recorder(
+                node, args.out, topics, custom_data=custom, message_info=not events
+            )
         except RecorderError as err:
             print(f"heli_recorder: {err}", file=sys.stderr)
             return 2
@@ -357,7 +411,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         start = time.monotonic()
         last_flush = start
         while not stop:
-            executor.spin_once(timeout_sec=0.05)
+            take_burst(executor, recorder)
             now = time.monotonic()
             if args.duration is not None and now - start >= args.duration:
                 stop.append("duration")
@@ -373,8 +427,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         before, quiet_since = -1, time.monotonic()
         deadline = quiet_since + DRAIN_MAX_S
         while time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.01)
-            total = sum(recorder.counts.values())
+            take_burst(executor, recorder, timeout_s=0.01)
+            total = recorder.writer.total
             if total != before:
                 before, quiet_since = total, time.monotonic()
             elif time.monotonic() - quiet_since > 0.2:
@@ -386,8 +440,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         if recorder is not None:
             recorder.close()
             n = sum(recorder.counts.values())
-            print(f"CLOSED {recorder.writer.dir} {n} messages ({stop[0] if stop else 'error'})",
-                  flush=True)
+            why = stop[0] if stop else "error"
+            print(
+                f"CLOSED {recorder.writer.dir} {n} messages ({why}), "
+                f"{'events' if events else 'single-threaded'} executor, "
+                f"CPU {time.process_time():.2f} s",
+                flush=True,
+            )
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from heli_msgs_py.qos import HISTORY_DEPTH
 from heli_plant_node.states import STATE_NAMES
 
 from .conftest import read_with_rosbags, start_peer, start_recorder, stop
@@ -103,7 +104,7 @@ def test_mcap_records_are_what_ros_tools_expect(two_recordings: dict[str, Path])
             yaml.safe_load(c.metadata["offered_qos_profiles"])[0]
             for c in summary.channels.values() if c.topic == "/heli/state"
         )
-        assert (state_qos["history"], state_qos["depth"]) == ("keep_last", 50)
+        assert (state_qos["history"], state_qos["depth"]) == ("keep_last", HISTORY_DEPTH)
         times = [(m.log_time, m.publish_time) for _, _, m in reader.iter_messages()]
     assert len(times) == N
     # log time = receive time >= the publisher's source time, both plausible epoch ns

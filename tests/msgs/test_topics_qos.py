@@ -30,15 +30,18 @@ def test_topic_table_is_the_briefs() -> None:
 
 
 def test_qos_profiles() -> None:
+    # deep histories: a writer keeps what a lagging reader (the recorder) has not acknowledged
     assert (qos.DATA_QOS.reliability, qos.DATA_QOS.history, qos.DATA_QOS.depth) == (
-        "reliable", "keep_last", 50)
-    assert qos.spec_for("/clock") == qos.QosSpec(depth=10)  # the ROS default profile
+        "reliable", "keep_last", qos.HISTORY_DEPTH)
+    assert qos.HISTORY_DEPTH >= 1000
+    assert qos.spec_for("/clock") == qos.QosSpec(depth=qos.HISTORY_DEPTH)  # the plant's
+    assert qos.spec_for("/other") == qos.QosSpec(depth=10)  # the ROS default profile
     rec = qos.recorder_spec("/heli/state")
-    assert rec.reliability == "reliable" and rec.depth >= 50
+    assert rec.reliability == "reliable" and rec.depth >= qos.HISTORY_DEPTH
     with pytest.raises(qos.QosError, match="reliability='sure'"):
         qos.QosSpec(reliability="sure")
     text = qos.qos_yaml([qos.DATA_QOS])
-    assert yaml.safe_load(text)[0]["depth"] == 50
+    assert yaml.safe_load(text)[0]["depth"] == qos.HISTORY_DEPTH
 
 
 def test_qos_to_rclpy() -> None:
@@ -46,7 +49,7 @@ def test_qos_to_rclpy() -> None:
     from rclpy.qos import HistoryPolicy, ReliabilityPolicy
 
     p = qos.profile("/heli/command")
-    assert p.depth == 50
+    assert p.depth == qos.HISTORY_DEPTH
     assert p.reliability == ReliabilityPolicy.RELIABLE
     assert p.history == HistoryPolicy.KEEP_LAST
 

@@ -1,9 +1,10 @@
 """``heli demo --out DIR`` (what ``make demo`` runs): the paper's first example through the stack.
 
-1. ``heli launch example1 --out DIR --lockstep --max-speed 10``: the plant, reference and MPC
-   nodes and the recorder as separate ROS 2 processes on loopback DDS, each tick waiting for its
-   command; the recording goes to ``DIR/bag`` (rosbag2 MCAP, opens in Foxglove Studio), the
-   launcher's summary is printed and the figures are written to ``DIR/plots``.
+1. ``heli launch example1 --out DIR --lockstep`` (uncapped; ``--max-speed X`` caps it): the
+   plant, reference and MPC nodes and the recorder as separate ROS 2 processes on loopback DDS,
+   each tick waiting for its command; the recording goes to ``DIR/bag`` (rosbag2 MCAP, opens
+   in Foxglove Studio), the launcher's summary is printed and the figures are written to
+   ``DIR/plots``.
 2. The run is read back from the recording and checked against the in-process study of the same
    scenario and seed (``heli_mpc_node.study.run_study``): the largest difference of state,
    measurement, command and reference is printed; the demo fails if it exceeds 1e-9.
@@ -31,10 +32,6 @@ from heli_msgs_py.launcher import LaunchError, LaunchOptions, format_summary, la
 
 #: The largest difference between the ROS run and the in-process study we accept (issue 5).
 TOLERANCE = 1e-9
-#: The demo's lockstep runs at most 10x real time (7.4 s simulated in under a second): fast
-#: enough, and on a busy machine the recorder never falls behind (bench_stack measures the
-#: uncapped speed).
-DEMO_MAX_SPEED = 10.0
 KEYS = ("state", "measurement", "command", "reference")
 
 
@@ -96,6 +93,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", default="example1", help=argparse.SUPPRESS)
     p.add_argument("--duration", type=float, default=0.0, help=argparse.SUPPRESS)
     p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: fresh)")
+    p.add_argument(
+        "--max-speed",
+        type=float,
+        default=0.0,
+        help="at most this many times real time (default 0: as fast as the stack goes; the "
+        "recording is complete either way)",
+    )
     return p
 
 
@@ -110,7 +114,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             scenario=args.scenario,
             out=args.out,
             mode="lockstep",
-            max_speed=DEMO_MAX_SPEED,
+            max_speed=args.max_speed,
             duration=args.duration,
             domain_id=args.domain_id,
             overwrite=True,

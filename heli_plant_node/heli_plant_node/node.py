@@ -177,9 +177,16 @@ class PlantNode(HeliNode):
         if not self.lockstep:
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self._gate_timer = self.create_timer(0.01, self._realtime_start, clock=steady)
+        plant = self.harness.plant
+        #: which plant steps, and how: LinearPlant, or NonlinearPlant with its back-end
+        #: ('numba' when numba imports, its default 'auto'; else 'numpy', ~80x slower)
+        self.plant_kind = type(plant).__name__
+        self.plant_backend = str(getattr(plant, "backend", "") or "")
         self.get_logger().info(
             f"scenario {p['scenario']!r}: {self.n_ticks} ticks of {self.dt:.6f} s, mode "
             f"{p['mode']}" + (f" x{p['rate']}" if not self.lockstep else "")
+            + f", plant {self.plant_kind}"
+            + (f" ({self.plant_backend} back-end)" if self.plant_backend else "")
         )
 
     # -- messages --------------------------------------------------------------------------------
@@ -388,6 +395,8 @@ class PlantNode(HeliNode):
             "rate": self.params["rate"],
             "ticks": self.k,
             "ticks_planned": self.n_ticks,
+            "plant": self.plant_kind,
+            "plant_backend": self.plant_backend or None,
             "measurements_published": self.published,
             "finished": self.finished,
             "dt_s": self.dt,

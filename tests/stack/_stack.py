@@ -13,9 +13,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from heli_plant_node.config_paths import config_dir
 
-ROOT = Path(__file__).resolve().parents[2]
-NODE_CONFIG = ROOT / "config" / "nodes"
+#: config/nodes, found by the same resolver as the launcher (checkout or installed copy)
+NODE_CONFIG = config_dir("nodes")
 BIN = Path(sys.executable).parent
 
 

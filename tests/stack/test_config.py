@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 from _stack import BIN, NODE_CONFIG, domain_args, launcher_cmd
+from heli_plant_node.config_paths import config_dir
 
 pytest.importorskip("rclpy")
 
@@ -18,7 +19,7 @@ def _run(argv: list[str], env: dict[str, str], timeout: float = 60) -> subproces
 
 @pytest.fixture
 def bad_scenarios(tmp_path: Path) -> dict[str, Path]:
-    good = (Path(__file__).resolve().parents[2] / "config/scenarios/example1.yaml").read_text()
+    good = (config_dir("scenarios") / "example1.yaml").read_text()
     broken = tmp_path / "broken.yaml"
     broken.write_text("name: broken\nmpc: {Hp: 20, Hu: [2\n")  # unbalanced bracket
     unknown = tmp_path / "unknown_key.yaml"

@@ -50,11 +50,12 @@ def _check_recording(bag: Path, published: int, complete: bool) -> dict[str, int
     published tick; commands answer recorded measurements. ``complete``: no tick missing."""
     data = read_bag(bag)
     s_stamps, _ = joint_array(data["/heli/state"])
+    clock = np.array([stamp for stamp, _ in data["/clock"]], dtype=np.int64)
     m_stamps, z = joint_array(data["/heli/measurement"])
     c_stamps, _ = joint_array(data["/heli/command"])
     assert len(s_stamps) > 10, "the run should have ticked before the fault"
     grid = _grid(published)
-    for stamps in (s_stamps, m_stamps, c_stamps):
+    for stamps in (s_stamps, m_stamps, c_stamps, clock):
         assert np.all(np.diff(stamps) > 0)
         assert set(stamps.tolist()) <= set(grid.tolist())
     assert s_stamps[-1] == m_stamps[-1] == grid[-1], "the recording must end where the plant did"
@@ -62,9 +63,25 @@ def _check_recording(bag: Path, published: int, complete: bool) -> dict[str, int
     if complete:
         np.testing.assert_array_equal(s_stamps, grid)
         np.testing.assert_array_equal(m_stamps, grid)
+        np.testing.assert_array_equal(clock, grid, err_msg="/clock")
         np.testing.assert_array_equal(c_stamps, grid[: len(c_stamps)])
     assert np.all(np.isfinite(z))
     return {t: len(v) for t, v in data.items()}
+
+
+def _pid(line: str, name: str) -> int:
+    """The pid of ``name`` in the launcher's "started NAME (pid N), ..." line."""
+    match = re.search(rf"{name} \(pid (\d+)\)", line)
+    assert match, f"no pid of {name} in the launcher's output: {line!r}"
+    return int(match.group(1))
+
+
+def _started_line(proc: subprocess.Popen) -> str:
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        if "started" in line:
+            return line
+    raise AssertionError("the launcher ended without starting the nodes")
 
 
 def _published(stats: dict) -> int:
@@ -78,18 +95,11 @@ def test_killing_the_mpc_node_ends_the_launch_naming_it(
     tmp_path: Path, ros_env: dict[str, str]
 ) -> None:
     out = tmp_path / "run"
-    # lockstep (the plant then blocks waiting for the dead MPC), capped at 10x real time
-    proc = _start(out, ros_env, "--lockstep", "--max-speed", "10")
+    # lockstep (the plant then blocks waiting for the dead MPC), as fast as it goes
+    proc = _start(out, ros_env, "--lockstep")
     try:
         wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
-        first = ""
-        assert proc.stdout is not None
-        for first in proc.stdout:  # the launcher's "started ... heli_mpc (pid N)" line
-            if "started" in first:
-                break
-        match = re.search(r"heli_mpc \(pid (\d+)\)", first)
-        assert match, f"no pid of heli_mpc in the launcher's output: {first!r}"
-        pid = int(match.group(1))
+        pid = _pid(_started_line(proc), "heli_mpc")
         wait_for(lambda: (out / "bag").is_dir(), 10, "the bag directory")
         time.sleep(1.0)  # let it tick for a while
         os.kill(pid, signal.SIGKILL)
@@ -141,3 +151,44 @@ def test_sigint_to_the_launcher_leaves_a_complete_recording(
     # ... and the file was closed properly: metadata.yaml counts match what rosbags read
     recorded = summary["recording"]["topics"]
     assert recorded == {t: n for t, n in counts.items()}, (recorded, counts)
+
+
+@pytest.mark.ros
+def test_a_recorder_paused_for_a_second_still_records_every_tick(
+    tmp_path: Path, ros_env: dict[str, str]
+) -> None:
+    """Uncapped lockstep (~500 ticks per wall second here) while the recorder process is stopped
+    (SIGSTOP) for 1 s, as a CPU-starved recorder is: it falls hundreds of ticks behind, and the
+    plant finishes meanwhile. The publishers' deep history keeps what it has not acknowledged,
+    and the nodes wait at exit until it has: the recording is complete on every topic.
+    (Before: keep_last 50 and a 2 s exit flush lost the last ~240 of 540 ticks.)"""
+    out = tmp_path / "run"
+    duration = 20.0  # 540 ticks
+    proc = subprocess.Popen(
+        launcher_cmd(
+            "example1", "--out", str(out), "--lockstep", "--duration", str(duration),
+            "--no-plots", *domain_args(ros_env),
+        ),
+        env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    try:
+        pid = _pid(_started_line(proc), "heli_recorder")
+        wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
+        os.kill(pid, signal.SIGSTOP)
+        try:
+            time.sleep(1.0)
+        finally:
+            os.kill(pid, signal.SIGCONT)
+        rest, _ = proc.communicate(timeout=90)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, rest
+    stats = json.loads((out / "plant_stats.json").read_text())
+    n = stats["ticks"]
+    assert stats["finished"] and n == round(duration / DT)
+    counts = _check_recording(out / "bag", n, complete=True)
+    for topic in ("/clock", "/heli/state", "/heli/measurement", "/heli/command",
+                  "/heli/reference"):  # fmt: skip
+        assert counts[topic] == n, (topic, counts)

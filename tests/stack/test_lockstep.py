@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from _stack import diag_values, domain_args, joint_array, launcher_cmd, read_bag
+from heli_plant_node.config_paths import config_dir
 
 pytest.importorskip("rclpy")
 pytest.importorskip("rosbags")
@@ -43,9 +46,7 @@ def test_lockstep_run_reproduces_study_and_recording(
             "example1",
             "--out",
             str(out),
-            "--lockstep",
-            "--max-speed",  # the run's speed is the benchmark's business; capped, the recorder
-            "10",  # keeps up even on a busy machine
+            "--lockstep",  # uncapped: as fast as the stack goes
             "--duration",
             str(DURATION),
             "--no-plots",
@@ -80,12 +81,10 @@ def test_lockstep_run_reproduces_study_and_recording(
         assert np.all(np.diff(stamps) > 0), f"{topic}: stamps not strictly increasing"
         np.testing.assert_array_equal(stamps, expected_ns, err_msg=topic)
         arrays[key] = values
-    # /clock: on the tick grid, strictly increasing. Its QoS is the ROS default (keep_last 10),
-    # so a recorder that stalls for more than 10 ticks may miss some; the per-tick data topics
-    # above (keep_last 50) are checked complete.
+    # /clock: one per tick too, on the tick grid (the plant publishes it keep_last 2000 as
+    # the data topics, and waits at exit until the recorder has acknowledged it)
     clock = np.array([s for s, _ in bag["/clock"]], dtype=np.int64)
-    assert len(clock) > 0 and np.all(np.diff(clock) > 0)
-    assert set(clock.tolist()) <= set(expected_ns.tolist())
+    np.testing.assert_array_equal(clock, expected_ns, err_msg="/clock")
 
     # The same seed, the same trajectory: the largest difference within 1e-9.
     for key in ("state", "measurement", "command", "reference"):
@@ -114,6 +113,20 @@ def test_lockstep_run_reproduces_study_and_recording(
     assert summary["exit_code"] == 0
     assert summary["recording"]["topics"]["/heli/state"] == n
 
+    # the launcher wrote the scenario into the recording's metadata: `heli mcap plot` needs no
+    # --scenario
+    meta = yaml.safe_load((out / "bag" / "metadata.yaml").read_text())
+    assert meta["rosbag2_bagfile_information"]["custom_data"]["scenario"] == "example1"
+    plots = tmp_path / "plots"
+    proc = subprocess.run(
+        [sys.executable, "-m", "heli_msgs_py.cli", "mcap", "plot", str(out / "bag"),
+         "--out", str(plots)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    written = sorted(plots.glob("*.png"))
+    assert written and all(p.stat().st_size > 1000 for p in written), proc.stdout
+
 
 @pytest.mark.ros
 def test_lockstep_run_with_the_nonlinear_plant_reproduces_study(
@@ -124,7 +137,7 @@ def test_lockstep_run_with_the_nonlinear_plant_reproduces_study(
     from heli_mpc_node.study import run_study
     from heli_msgs_py.scenario_io import apply_overrides
 
-    text = (Path(__file__).resolve().parents[2] / "config/scenarios/example1.yaml").read_text()
+    text = (config_dir("scenarios") / "example1.yaml").read_text()
     assert "  kind: linear" in text
     path = tmp_path / "example1_nonlinear.yaml"
     path.write_text(text.replace("  kind: linear", "  kind: nonlinear", 1))
@@ -140,6 +153,12 @@ def test_lockstep_run_with_the_nonlinear_plant_reproduces_study(
     assert proc.returncode == 0, proc.stdout + proc.stderr
     scenario = apply_overrides(load_scenario(path), duration=duration)
     assert scenario.plant == "nonlinear"
+    # the plant node steps NonlinearPlant on its compiled back-end whenever numba imports
+    from heli_plant_node import fast
+
+    stats = json.loads((out / "plant_stats.json").read_text())
+    assert stats["plant"] == "NonlinearPlant"
+    assert stats["plant_backend"] == ("numba" if fast.AVAILABLE else "numpy")
     study = run_study(scenario)
     bag = read_bag(out / "bag")
     for topic, key in (("/heli/state", "state"), ("/heli/command", "command")):

@@ -1,7 +1,8 @@
 """Benchmark of the ROS 2 node stack (issue 5): real time at rate 1, and lockstep speed.
 
     .venv/bin/python tools/bench_stack.py [--realtime-s 60] [--lockstep-s 60] [--scenario NAME]
-                                          [--out DIR] [--executor events|single] [--json]
+                                          [--nonlinear] [--max-speed X] [--out DIR]
+                                          [--executor events|single] [--json]
 
 1. Real time: ``heli launch SCENARIO --rate 1 --duration 60`` (27 Hz wall timer, the recorder
    running): missed deadlines (a command that had not arrived when the next tick fired) and the
@@ -10,6 +11,10 @@
 2. Lockstep: ``heli launch SCENARIO --lockstep --duration 60``: simulated seconds per wall second
    of the ticking (start-up excluded), i.e. the speed as a multiple of real time, and the
    lockstep round-trip latency.
+
+``--nonlinear`` runs a copy of the scenario whose ``plant.kind`` is ``nonlinear`` (the physics
+model, NonlinearPlant on its numba back-end when numba imports; the back-end is printed).
+Completeness: every per-tick topic and /clock must hold one message per tick (lost = missing).
 
 Goals of the issue: no missed deadline, p99 latency <= 3 ms, lockstep >= 20x real time.
 Figures depend on the machine and its load (2 cores shared here); the script only prints them.
@@ -28,7 +33,24 @@ from pathlib import Path
 from heli_msgs_py.launcher import LaunchOptions, launch
 
 
-def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> dict:
+def nonlinear_copy(scenario: str, out: Path) -> Path:
+    """A copy of ``scenario`` with ``plant.kind: nonlinear`` (written into ``out``)."""
+    import yaml
+    from heli_plant_node.config_paths import config_dir
+
+    path = Path(scenario) if Path(scenario).is_file() else config_dir("scenarios") / (
+        f"{scenario}.yaml"
+    )
+    data = yaml.safe_load(path.read_text())
+    data.setdefault("plant", {})["kind"] = "nonlinear"
+    copy = out / f"{path.stem}_nonlinear.yaml"
+    copy.write_text(yaml.safe_dump(data, sort_keys=False))
+    return copy
+
+
+def run(
+    scenario: str, out: Path, mode: str, duration: float, executor: str, max_speed: float = 0.0
+) -> dict:
     """One launch; returns the plant's statistics plus the launch outcome."""
     params = out.parent / f"{out.name}_executor.yaml"
     params.write_text(f"/**:\n  ros__parameters:\n    executor: {executor}\n")
@@ -44,6 +66,7 @@ def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> 
             overwrite=True,
             quiet=True,
             params_files=(params,),
+            max_speed=max_speed if mode == "lockstep" else 0.0,
         )
     )
     stats = dict(result.plant_stats)
@@ -53,6 +76,7 @@ def run(scenario: str, out: Path, mode: str, duration: float, executor: str) -> 
     stats["recorded_messages"] = result.summary.get("messages")
     topics = result.summary.get("topics", {})
     per_tick = ("/clock", "/heli/state", "/heli/measurement", "/heli/reference", "/heli/command")
+    stats["lost"] = {t: int(stats.get("ticks") or 0) - int(topics.get(t, 0)) for t in per_tick}
     stats["per_tick_topics_complete"] = bool(topics) and all(
         topics.get(t) == stats.get("ticks") for t in per_tick
     )
@@ -66,11 +90,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--realtime-s", type=float, default=60.0, help="0 skips the real-time run")
     p.add_argument("--lockstep-s", type=float, default=60.0, help="0 skips the lockstep run")
     p.add_argument("--executor", choices=("events", "single"), default="events")
+    p.add_argument("--nonlinear", action="store_true", help="the scenario with the nonlinear plant")
+    p.add_argument("--max-speed", type=float, default=0.0, help="lockstep cap (0 = none)")
     p.add_argument("--out", type=Path, default=None, help="keep the runs here")
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="bench_stack_"))
     out.mkdir(parents=True, exist_ok=True)
+    if args.nonlinear:
+        args.scenario = str(nonlinear_copy(args.scenario, out))
     figures: dict = {
         "scenario": args.scenario,
         "executor": args.executor,
@@ -83,7 +111,8 @@ def main(argv: list[str] | None = None) -> int:
         )
     if args.lockstep_s > 0:
         figures["lockstep"] = run(
-            args.scenario, out / "lockstep", "lockstep", args.lockstep_s, args.executor
+            args.scenario, out / "lockstep", "lockstep", args.lockstep_s, args.executor,
+            args.max_speed,
         )
     if args.json:
         print(json.dumps(figures, indent=2))
@@ -101,9 +130,14 @@ def main(argv: list[str] | None = None) -> int:
             continue
         from heli_plant_node.node import format_stats
 
+        wall = s["wall_time_s"]
+        rate = (s["ticks"] - 1) / wall if wall else float("nan")
+        lost = ", ".join(f"{t} {n}" for t, n in s["lost"].items())
         print(
-            f"{name:>8}: {format_stats(s)}; {s['recorded_messages']} messages recorded, one per "
-            f"tick on every per-tick topic: {'yes' if s['per_tick_topics_complete'] else 'NO'}, "
+            f"{name:>8}: plant {s.get('plant')} ({s.get('plant_backend') or '-'}), "
+            f"{format_stats(s)}; {rate:.0f} ticks/s; {s['recorded_messages']} messages "
+            f"recorded, one per tick on every per-tick topic and /clock: "
+            f"{'yes' if s['per_tick_topics_complete'] else 'NO'} (lost: {lost}), "
             f"{s['recorded_diagnostics']} diagnostics ({goal})"
         )
     print(f"runs kept in {out}")

@@ -14,8 +14,11 @@ Modes (parameter ``mode``):
 - ``lockstep``: step 2 waits for the command whose stamp equals t_k (the explicit handshake of
   the brief; /clock is no barrier since rclpy reads it best effort). Deterministic, as fast as
   the stack goes. A command that does not come within ``command_timeout_s`` ends the node with
-  exit code 3. (The recorder is no part of the handshake: it must keep up by itself; a DDS
-  acknowledgement wait is no flow control here, Fast DDS acknowledges on its 3 s heartbeat.)
+  exit code 3. (The recorder is no part of the handshake and may lag: every publisher keeps the
+  last 2000 samples (heli_msgs_py.qos.HISTORY_DEPTH, ~3 s of uncapped lockstep), and at exit the
+  node waits up to 10 s until every subscriber acknowledged them (node_base.flush), so a lagging
+  recorder still gets the tail. A DDS acknowledgement wait per tick would be no flow control:
+  Fast DDS acknowledges on its 3 s heartbeat.)
 - ``realtime``: a steady wall timer ticks at 27 Hz x ``rate``. At tick k+1 the node applies the
   command stamped t_k if it has arrived; otherwise it keeps the previous command and counts a
   missed deadline. Measurement-to-command latency (wall time from publishing z_k to receiving
@@ -93,8 +96,8 @@ class PlantNode(HeliNode):
         ParamSpec(
             "max_speed",
             0.0,
-            "lockstep: at most this many times real time (0 = as fast as the stack goes); a cap "
-            "keeps a slow recorder on a busy machine from falling behind",
+            "lockstep: at most this many times real time (0 = as fast as the stack goes, the "
+            "default; the recording is complete either way)",
             non_negative,
         ),
         ParamSpec("stats_file", "", "write a JSON run summary here at exit ('' = none)"),

@@ -26,7 +26,10 @@ What it does (the ROS ``launch`` package is not on PyPI, so this is our own, sma
 
 Failures: a node that exits before the scenario's end is named (with its exit status and the tail
 of its log); the rest are stopped, the recording is kept, the exit status is 1 (2 when a node
-refused to start because of its configuration). SIGINT or SIGTERM to the launcher stops the stack
+refused to start because of its configuration). A recording with fewer messages on a per-tick
+topic than the plant published (``missing_messages``: a recorder that fell more than the
+publishers' history, 2000 ticks, behind) fails the run too (exit status 1, "INCOMPLETE
+recording" in the summary). SIGINT or SIGTERM to the launcher stops the stack
 the same clean way (exit 130): the recording holds everything published until then.
 """
 
@@ -486,6 +489,14 @@ class Launch:
                 result.summary, data = read_back(bag)
             except Exception as exc:  # a broken recording is reported, not hidden
                 result.summary = {"error": f"cannot read the recording back: {exc}"}
+        missing = missing_messages(result.summary.get("topics", {}), result.plant_stats, opts.mode)
+        if missing:
+            result.summary["missing"] = missing
+            text = ", ".join(f"{t} {n}" for t, n in missing.items())
+            result.summary["error"] = f"INCOMPLETE recording: messages missing: {text}"
+            if result.exit_code == EXIT_OK:
+                result.exit_code = EXIT_FAILED
+                result.reason = f"the recording lost messages ({text})"
         if opts.plots and data is not None and len(data.get("t", ())) > 1:
             try:
                 from heli_mpc_node.plots import plot_run
@@ -505,6 +516,29 @@ class Launch:
             "plots": result.plots,
         }
         (opts.out / "summary.json").write_text(json.dumps(record, indent=2, default=str) + "\n")
+
+
+def missing_messages(
+    counts: dict[str, int], plant_stats: dict[str, Any], mode: str
+) -> dict[str, int]:
+    """Per-tick topics with fewer recorded messages than the plant published (topic -> how many
+    are missing); {} when complete or when there is nothing to compare with.
+
+    The plant publishes /clock, /heli/state and /heli/measurement once per started tick; in
+    lockstep every tick the plant advanced had its command and its reference (the MPC answers
+    only with a reference in hand). In real time late commands are not counted here."""
+    published = plant_stats.get("measurements_published")
+    if not counts or not published:
+        return {}
+    expected = {"/clock": published, "/heli/state": published, "/heli/measurement": published}
+    if mode == "lockstep":
+        ticks = int(plant_stats.get("ticks") or 0)
+        expected |= {"/heli/command": ticks, "/heli/reference": ticks}
+    return {
+        t: int(n) - int(counts.get(t, 0))
+        for t, n in expected.items()
+        if int(counts.get(t, 0)) < int(n)
+    }
 
 
 def read_back(bag: Path) -> tuple[dict[str, Any], dict[str, Any] | None]:
@@ -552,10 +586,10 @@ def format_summary(result: LaunchResult) -> str:
         lines.append(f"recording {rec['bag']}: {rec['messages']} messages")
         for topic, n in sorted(rec["topics"].items()):
             lines.append(f"  {topic:<22} {n:>7}")
-    elif rec.get("error"):
+    if rec.get("error"):
         lines.append(rec["error"])
     for key, value in rec.items():
-        if key not in ("bag", "messages", "topics", "error"):
+        if key not in ("bag", "messages", "topics", "error", "missing"):
             lines.append(f"  {key}: {value}")
     if result.plots:
         lines.append("plots: " + ", ".join(result.plots))

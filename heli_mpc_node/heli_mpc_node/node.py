@@ -133,17 +133,8 @@ class MPCNode(HeliNode):
                 raise NodeConfigError(f"MPC parameters {sorted(changed)}: {reason}")
         self.watch_dynamic_parameters(self._reconfigure)
 
-        rec = 1 if p["recording"] else 0
-        peers = p["wait_for_peers"]
-        self.pub_cmd = self.publisher(
-            JointState, topics.COMMAND, profile(topics.COMMAND), peers=(1 + rec) if peers else 0
-        )
-        self.pub_diag = self.publisher(
-            DiagnosticArray,
-            topics.DIAGNOSTICS,
-            profile(topics.DIAGNOSTICS),
-            peers=rec if peers else 0,
-        )
+        self.pub_cmd = self.stack_publisher(JointState, topics.COMMAND, nodes=1)
+        self.pub_diag = self.stack_publisher(DiagnosticArray, topics.DIAGNOSTICS)
         self.create_subscription(
             JointState, topics.MEASUREMENT, self._on_measurement, profile(topics.MEASUREMENT)
         )

@@ -40,6 +40,8 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
         f"or source a ROS 2 Jazzy installation ({exc})"
     ) from exc
 
+from heli_msgs_py.qos import profile  # noqa: E402 (needs rclpy, checked above)
+
 #: Parameters every rclpy node has; never reported as unknown.
 BUILTIN_PARAMETERS = frozenset({"use_sim_time", "start_type_description_service"})
 
@@ -297,6 +299,15 @@ class HeliNode(Node):
         self._own_publishers.append(pub)
         self.gate.require(pub, peers)
         return pub
+
+    def stack_publisher(self, msg_type: Any, topic: str, nodes: int = 0) -> Publisher:
+        """A publisher on a stack topic with its QoS (:func:`heli_msgs_py.qos.profile`); with
+        ``wait_for_peers`` start-up waits for ``nodes`` subscribing stack nodes, plus the
+        recorder when ``recording`` is set."""
+        peers = 0
+        if self.params.get("wait_for_peers", False):
+            peers = nodes + (1 if self.params.get("recording", False) else 0)
+        return self.publisher(msg_type, topic, profile(topic), peers=peers)
 
     # -- life cycle -----------------------------------------------------------------------------
     def request_stop(self, exit_code: int = EXIT_OK) -> None:

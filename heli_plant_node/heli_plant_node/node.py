@@ -131,27 +131,12 @@ class PlantNode(HeliNode):
         self.dt = float(self.harness.dt)
         self.n_ticks = int(round(float(scenario.duration) / self.dt))
         self.lockstep = p["mode"] == "lockstep"
-        rec = 1 if p["recording"] else 0
-        peers = p["wait_for_peers"]
         # /clock: only the recorder is waited for (the nodes work from stamps, not the clock)
-        self.pub_clock = self.publisher(
-            ClockMsg, topics.CLOCK, profile(topics.CLOCK), peers=rec if peers else 0
-        )
-        self.pub_state = self.publisher(
-            JointState, topics.STATE, profile(topics.STATE), peers=rec if peers else 0
-        )
-        self.pub_meas = self.publisher(
-            JointState,
-            topics.MEASUREMENT,
-            profile(topics.MEASUREMENT),
-            peers=(2 + rec) if peers else 0,
-        )
-        self.pub_diag = self.publisher(
-            DiagnosticArray,
-            topics.DIAGNOSTICS,
-            profile(topics.DIAGNOSTICS),
-            peers=rec if peers else 0,
-        )
+        self.pub_clock = self.stack_publisher(ClockMsg, topics.CLOCK)
+        self.pub_state = self.stack_publisher(JointState, topics.STATE)
+        # the MPC and reference nodes both answer each measurement
+        self.pub_meas = self.stack_publisher(JointState, topics.MEASUREMENT, nodes=2)
+        self.pub_diag = self.stack_publisher(DiagnosticArray, topics.DIAGNOSTICS)
         self.create_subscription(
             JointState, topics.COMMAND, self._on_command, profile(topics.COMMAND)
         )

@@ -85,17 +85,8 @@ class ReferenceNode(HeliNode):
             raise NodeConfigError(
                 f"cannot build the reference of scenario {p['scenario']!r}: {exc}"
             ) from None
-        rec = 1 if p["recording"] else 0
-        peers = p["wait_for_peers"]
-        self.pub_ref = self.publisher(
-            JointState, topics.REFERENCE, profile(topics.REFERENCE), peers=(1 + rec) if peers else 0
-        )
-        self.pub_diag = self.publisher(
-            DiagnosticArray,
-            topics.DIAGNOSTICS,
-            profile(topics.DIAGNOSTICS),
-            peers=rec if peers else 0,
-        )
+        self.pub_ref = self.stack_publisher(JointState, topics.REFERENCE, nodes=1)
+        self.pub_diag = self.stack_publisher(DiagnosticArray, topics.DIAGNOSTICS)
         self.create_subscription(
             JointState, topics.MEASUREMENT, self._on_measurement, profile(topics.MEASUREMENT)
         )

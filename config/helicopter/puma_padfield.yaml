@@ -1,6 +1,8 @@
 # Puma SA 330, configuration "padfield": the paper model with Padfield (2007) corrections:
 # Pitt-Peters 15 pi/32, wake angle with (lambda_0 - w), 5 deg forward shaft tilt, tailplane and fin.
-# Grades refer to /work/shared/notes/model_data.md. SI units, angles in rad.
+# Grades are those of the project data notes (model_data.md): A printed in the paper
+# or confirmed by two sources, B one source, C commonly quoted from Padfield (2007) App. 4B,
+# D derived from other rows. SI units, angles in rad.
 # Values marked "calibrated" were written by tools/calibrate_model.py (see its report).
 parameters:
   mass: {value: 5805.0, unit: kg, source: "model_data.md, grade B"}

@@ -1,6 +1,8 @@
 # Puma SA 330, configuration "paper": the model as printed in "Constrained Predictive Control of
 # Helicopters" (inflow constant 15 pi/23, wake angle with (w + lambda_0), no shaft tilt, no
-# empennage). Grades refer to /work/shared/notes/model_data.md. SI units, angles in rad.
+# empennage). Grades are those of the project data notes (model_data.md): A printed in the paper
+# or confirmed by two sources, B one source, C commonly quoted from Padfield (2007) App. 4B,
+# D derived from other rows. SI units, angles in rad.
 # Values marked "calibrated" were written by tools/calibrate_model.py (see its report).
 parameters:
   mass: {value: 5805.0, unit: kg, source: "model_data.md, grade B"}

@@ -34,6 +34,8 @@ from typing import Any
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from heli_msgs_py.node_base import (
+    RECORDING_PARAM,
+    SCENARIO_PARAM,
     HeliNode,
     NodeConfigError,
     ParamSpec,
@@ -86,9 +88,9 @@ class MPCNode(HeliNode):
     """Answers each measurement with a command (see module docstring)."""
 
     PARAMS = (
-        ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
+        SCENARIO_PARAM,
         ParamSpec("wait_for_peers", True, "hold commands until the plant subscribes to them"),
-        ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
+        RECORDING_PARAM,
         ParamSpec(
             "reference_wait_s",
             1.0,

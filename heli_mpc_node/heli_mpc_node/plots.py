@@ -31,6 +31,16 @@ def _limit_lines(ax: Any, lo: float, hi: float) -> None:
             ax.axhline(v, color="tab:red", linestyle="--", linewidth=0.9)
 
 
+def _save(fig: Any, path: Path) -> Path:
+    """Lay out, write (110 dpi) and close one figure; return its path."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_run(data: Any, scenario: Any, out_dir: str | Path) -> list[Path]:
     """Write euler.png, rates.png and inputs.png into out_dir; returns their paths."""
     import matplotlib
@@ -74,10 +84,7 @@ def plot_run(data: Any, scenario: Any, out_dir: str | Path) -> list[Path]:
     axes[0].legend(loc="best", fontsize=8)
     axes[-1].set_xlabel("t (s)")
     fig.suptitle(title + ": Euler angles (variations from trim), limits dashed")
-    fig.tight_layout()
-    paths.append(out / "euler.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "euler.png"))
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     for k, name in enumerate(RATE_NAMES):
@@ -89,11 +96,11 @@ def plot_run(data: Any, scenario: Any, out_dir: str | Path) -> list[Path]:
         ax.set_ylabel(f"{name} (rad/s)")
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("t (s)")
-    fig.suptitle(title + ": body rates (limits +-1 rad/s beyond the axes when not reached)")
-    fig.tight_layout()
-    paths.append(out / "rates.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    fig.suptitle(
+        title + f": body rates (limits +-{max(s.rate_max):g} rad/s, beyond the axes when not "
+        "reached)"
+    )
+    paths.append(_save(fig, out / "rates.png"))
 
     fig, axes = plt.subplots(4, 1, figsize=(8, 8.5), sharex=True)
     for k, name in enumerate(INPUT_NAMES):
@@ -104,8 +111,5 @@ def plot_run(data: Any, scenario: Any, out_dir: str | Path) -> list[Path]:
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("t (s)")
     fig.suptitle(title + ": inputs (absolute blade pitch), limits dashed")
-    fig.tight_layout()
-    paths.append(out / "inputs.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "inputs.png"))
     return paths

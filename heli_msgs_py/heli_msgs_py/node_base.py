@@ -125,6 +125,14 @@ class StartupGate:
 FLUSH_TIMEOUT_S = 10.0
 
 #: Parameters of every node of the stack.
+#: Parameters every node of the stack declares alike.
+SCENARIO_PARAM = ParamSpec(
+    "scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"
+)
+RECORDING_PARAM = ParamSpec(
+    "recording", False, "a recorder is in the stack: wait for it to subscribe too"
+)
+
 COMMON_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec(
         "executor",

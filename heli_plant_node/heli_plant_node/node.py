@@ -46,6 +46,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from heli_msgs_py.node_base import (
     EXIT_CONFIG,
     EXIT_RUNTIME,
+    RECORDING_PARAM,
+    SCENARIO_PARAM,
     HeliNode,
     NodeConfigError,
     ParamSpec,
@@ -71,7 +73,7 @@ class PlantNode(HeliNode):
     """Publishes state, measurement and /clock per tick; applies the command (see module doc)."""
 
     PARAMS = (
-        ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
+        SCENARIO_PARAM,
         ParamSpec("mode", "lockstep", "lockstep | realtime", one_of("lockstep", "realtime")),
         ParamSpec(
             "rate", 1.0, "realtime: ticks at 27 Hz x rate (simulated s per wall s)", positive
@@ -85,7 +87,7 @@ class PlantNode(HeliNode):
             True,
             "before tick 0 wait for the MPC and reference nodes to subscribe",
         ),
-        ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
+        RECORDING_PARAM,
         ParamSpec("startup_timeout_s", 60.0, "give up when peers have not come by then", positive),
         ParamSpec(
             "command_timeout_s",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,6 +29,16 @@ CONTRADICTIONS = (
 )
 
 
+def _save(fig: Any, path: Path) -> Path:
+    """Lay out, write (110 dpi) and close one figure; return its path."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def write_plots(result: dict, out: Path) -> list[Path]:
     import matplotlib
 
@@ -45,10 +56,7 @@ def write_plots(result: dict, out: Path) -> list[Path]:
         ax.set_xticks(x, [r["name"] for r in rows], rotation=90, fontsize=7)
         ax.set_title(f"trim {key} (rad)")
         ax.legend()
-    fig.tight_layout()
-    paths.append(out / "trims.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "trims.png"))
     # flight modes
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, (key, data) in zip(axes, result["modes"].items()):
@@ -62,10 +70,7 @@ def write_plots(result: dict, out: Path) -> list[Path]:
         ax.set_ylabel("imag (rad/s)")
         ax.set_title(f"flight modes {key}")
         ax.legend()
-    fig.tight_layout()
-    paths.append(out / "flight_modes.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "flight_modes.png"))
     # rotor modes (Figure 6 style)
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, (key, data) in zip(axes, result["modes"].items()):
@@ -78,10 +83,7 @@ def write_plots(result: dict, out: Path) -> list[Path]:
         ax.set_ylabel("imag (per rev)")
         ax.set_title(f"rotor modes {key} (nondimensional)")
         ax.legend()
-    fig.tight_layout()
-    paths.append(out / "rotor_modes.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "rotor_modes.png"))
     # B
     fig, axes = plt.subplots(1, 2, figsize=(12, 4))
     for ax, (key, entries) in zip(axes, result["B"].items()):
@@ -94,10 +96,7 @@ def write_plots(result: dict, out: Path) -> list[Path]:
         ax.set_xticks(x, [f"{e['state']}/{e['input']}" for e in entries], rotation=90, fontsize=7)
         ax.set_title(f"B (nondimensional) {key}")
         ax.legend()
-    fig.tight_layout()
-    paths.append(out / "B.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out / "B.png"))
     return paths
 
 

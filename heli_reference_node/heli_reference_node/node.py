@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from heli_msgs_py.node_base import (
+    RECORDING_PARAM,
+    SCENARIO_PARAM,
     HeliNode,
     NodeConfigError,
     ParamSpec,
@@ -52,9 +54,9 @@ class ReferenceNode(HeliNode):
     """Publishes r(t_k) stamped t_k, one tick ahead of the measurements (module docstring)."""
 
     PARAMS = (
-        ParamSpec("scenario", "example1", "scenario name (config/scenarios/NAME) or YAML path"),
+        SCENARIO_PARAM,
         ParamSpec("wait_for_peers", True, "hold references until the MPC node subscribes"),
-        ParamSpec("recording", False, "a recorder is in the stack: wait for it to subscribe too"),
+        RECORDING_PARAM,
         ParamSpec(
             "duration",
             0.0,

@@ -31,9 +31,14 @@ def domain_args(env: dict[str, str]) -> list[str]:
 
 
 def wait_for(
-    predicate: Callable[[], bool], timeout: float, what: str, proc: subprocess.Popen | None = None
+    predicate: Callable[[], bool],
+    timeout: float,
+    what: str,
+    proc: subprocess.Popen | None = None,
+    pause: Callable[[], object] = lambda: time.sleep(0.05),
 ) -> None:
-    """Poll ``predicate`` until true; fail naming ``what`` (and a dead ``proc``)."""
+    """Poll ``predicate`` until true, calling ``pause`` between polls; fail naming ``what``
+    (and a dead ``proc``)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if predicate():
@@ -43,7 +48,7 @@ def wait_for(
             raise AssertionError(
                 f"process ended ({proc.returncode}) while waiting for {what}:\n{out}"
             )
-        time.sleep(0.05)
+        pause()
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
@@ -109,15 +114,7 @@ def spin_until(
     proc: subprocess.Popen | None = None,
 ) -> None:
     """Spin the test's executor until ``predicate``; fail naming ``what``."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        if proc is not None and proc.poll() is not None:
-            out = proc.stdout.read() if proc.stdout else ""
-            raise AssertionError(f"node ended ({proc.returncode}) while waiting for {what}:\n{out}")
-        executor.spin_once(timeout_sec=0.05)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+    wait_for(predicate, timeout, what, proc, pause=lambda: executor.spin_once(timeout_sec=0.05))
 
 
 def stop(proc: subprocess.Popen, timeout: float = 10.0) -> str:

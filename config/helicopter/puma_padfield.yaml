@@ -20,15 +20,16 @@ parameters:
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
   hinge_offset: {value: 0.0, unit: m, source: "Padfield 2007 Puma: centre-spring equivalent rotor (model_data.md), whose K_beta (lambda_beta^2 = 1.052) already stands for the hinge offset; an offset as well would count the hub stiffness twice"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.314839, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  segment_fraction_2: {value: 0.456425, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  segment_fraction_1: {value: 0.314839, unit: "-", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  segment_fraction_2: {value: 0.456425, unit: "-", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 379420.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  lag_damper: {value: 3300.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  bend_spring_1: {value: 100000.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  bend_spring_2: {value: 154898.0, unit: "N m/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  bend_damper_1: {value: 1000.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
-  bend_damper_2: {value: 500.0, unit: "N m s/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  lag_spring: {value: 379420.0, unit: "N m/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  lag_damper: {value: 3300.0, unit: "N m s/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  bend_spring_1: {value: 100000.0, unit: "N m/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  bend_spring_2: {value: 154898.0, unit: "N m/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  bend_damper_1: {value: 1000.0, unit: "N m s/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  bend_damper_2: {value: 500.0, unit: "N m s/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
+  segment_outboard_loads: {value: 1.0, unit: "-", source: "exact (virtual work): each bending row carries the loads of the segments outboard of it"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
   drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
@@ -40,11 +41,11 @@ parameters:
   fuselage_height: {value: 2.48408, unit: "m", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07 (fitted with hinge_offset 0.285 and no tail-rotor inflow; kept: a refit with both changes, --modes-only, drives three of the four to their bounds)"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.0591951, unit: "-", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  fuselage_cd_friction: {value: 0.0591951, unit: "-", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
   fuselage_cd_pressure: {value: 0.500241, unit: "-", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07 (fitted with hinge_offset 0.285 and no tail-rotor inflow; kept: a refit with both changes, --modes-only, drives three of the four to their bounds)"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
   fuselage_lift_factor: {value: 0.438579, unit: "-", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07 (fitted with hinge_offset 0.285 and no tail-rotor inflow; kept: a refit with both changes, --modes-only, drives three of the four to their bounds)"}
-  tail_thrust_gain: {value: 37125.8, unit: "N/rad", source: "as puma_paper.yaml (unpublished; fitted there)"}
+  tail_thrust_gain: {value: 37125.8, unit: "N/rad", source: "unpublished: the `paper` fit (tools/calibrate_model.py) made with the exact segment equations that this configuration keeps (segment_outboard_loads = 1), before `paper` moved to the paper's own equations"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.113659, unit: "m^2", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07 (fitted with hinge_offset 0.285 and no tail-rotor inflow; kept: a refit with both changes, --modes-only, drives three of the four to their bounds)"}

@@ -52,7 +52,7 @@ _P_NAMES = (
     "bend_damper_2", "fuselage_mass", "mass", "gravity", "fuselage_downwash_factor",
     "tail_thrust_gain", "tail_hub_drag_area", "tailplane_area", "tailplane_arm",
     "tailplane_lift_slope", "fin_area", "fin_arm", "fin_height", "fin_lift_slope",
-    "tail_thrust_velocity_gain",
+    "tail_thrust_velocity_gain", "segment_outboard_loads",
 )  # fmt: skip
 _I = {n: i for i, n in enumerate(_P_NAMES)}
 
@@ -101,6 +101,17 @@ def _njit(fn):
 @_njit
 def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@_njit
+def _add_skew(M, i0, j0, w, a0, a1, a2):
+    """M[i0:i0+3, j0:j0+3] += w [a x] (the cross-product matrix of a)."""
+    M[i0, j0 + 1] -= w * a2
+    M[i0, j0 + 2] += w * a1
+    M[i0 + 1, j0] += w * a2
+    M[i0 + 1, j0 + 2] -= w * a0
+    M[i0 + 2, j0] -= w * a1
+    M[i0 + 2, j0 + 1] += w * a0
 
 
 @_njit
@@ -379,6 +390,11 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
     # ---- mass matrix and right-hand side (model._assemble), by blocks of G
     M = np.zeros((22, 22))
     F = np.zeros(22)
+    exact = prm[33] == 1.0
+    rh = np.empty((4, 3))
+    for b in range(4):
+        for i in range(3):
+            rh[b, i] = r_hub[i] + e * E[b, i, 0]
     for b in range(4):
         o = 6 + 4 * b
         for p in range(9):
@@ -398,36 +414,47 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
             F[0] += f0
             F[1] += f1
             F[2] += f2
-            # rotation rows: G_w^T f = r x f
-            m0, m1, m2 = _cross(r0, r1, r2_, f0, f1, f2)
+            # rotation rows: G_w^T f = r x f (airframe free body: about the hinge, model.py)
+            h0, h1, h2 = (r0, r1, r2_) if exact else (rh[b, 0], rh[b, 1], rh[b, 2])
+            m0, m1, m2 = _cross(h0, h1, h2, f0, f1, f2)
             F[3] += m0
             F[4] += m1
             F[5] += m2
             for i in range(3):
                 M[i, i] += mp_
-            # M[v, w] = dm (-[r x]); M[w, w] = dm [r x]^T [r x] = dm (|r|^2 I - r r^T)
-            rn = r0 * r0 + r1 * r1 + r2_ * r2_
-            M[0, 4] += mp_ * r2_
-            M[0, 5] -= mp_ * r1
-            M[1, 3] -= mp_ * r2_
-            M[1, 5] += mp_ * r0
-            M[2, 3] += mp_ * r1
-            M[2, 4] -= mp_ * r0
+            # M[v, w] = dm (-[r x]); M[w, w] = dm [h x]^T [r x] = dm ((h.r) I - r h^T)
+            rn = h0 * r0 + h1 * r1 + h2 * r2_
+            _add_skew(M, 0, 3, -mp_, r0, r1, r2_)
+            if not exact:  # M[w, v] = dm [h x]
+                _add_skew(M, 3, 0, mp_, h0, h1, h2)
             rv = (r0, r1, r2_)
+            hv = (h0, h1, h2)
             for i in range(3):
                 for k in range(3):
-                    M[3 + i, 3 + k] += mp_ * ((rn if i == k else 0.0) - rv[i] * rv[k])
+                    M[3 + i, 3 + k] += mp_ * ((rn if i == k else 0.0) - rv[i] * hv[k])
             for d in range(4):
                 g0, g1, g2 = gq[b, p, 0, d], gq[b, p, 1, d], gq[b, p, 2, d]
-                F[o + d] += g0 * f0 + g1 * f1 + g2 * f2
                 M[0, o + d] += mp_ * g0
                 M[1, o + d] += mp_ * g1
                 M[2, o + d] += mp_ * g2
-                c0, c1, c2 = _cross(r0, r1, r2_, g0, g1, g2)
+                c0, c1, c2 = _cross(h0, h1, h2, g0, g1, g2)
                 M[3, o + d] += mp_ * c0
                 M[4, o + d] += mp_ * c1
                 M[5, o + d] += mp_ * c2
-                for d2 in range(d, 4):
+                if not exact:
+                    c0, c1, c2 = _cross(r0, r1, r2_, g0, g1, g2)
+                # rotor.test_mask: without outboard loads a segment row keeps its own strips
+                if not exact and d != 1 and seg[p] != (0 if d == 0 else d - 1):
+                    continue
+                F[o + d] += g0 * f0 + g1 * f1 + g2 * f2
+                if not exact:  # full row: M is not symmetric
+                    M[o + d, 0] += mp_ * g0
+                    M[o + d, 1] += mp_ * g1
+                    M[o + d, 2] += mp_ * g2
+                    M[o + d, 3] += mp_ * c0
+                    M[o + d, 4] += mp_ * c1
+                    M[o + d, 5] += mp_ * c2
+                for d2 in range(d if exact else 0, 4):
                     M[o + d, o + d2] += mp_ * (
                         g0 * gq[b, p, 0, d2] + g1 * gq[b, p, 1, d2] + g2 * gq[b, p, 2, d2]
                     )
@@ -442,17 +469,19 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
         F[o + 1] += -prm[13] * q[b, 1] - prm[14] * qd[b, 1]
         F[o + 2] += -mm1 + mm2
         F[o + 3] += -mm2
+        if not exact:  # hinge reactions on the hub: flap about -e_t, lag about -e_u
+            m_fl = prm[12] * q[b, 0]
+            m_lg = prm[13] * q[b, 1] + prm[14] * qd[b, 1]
+            for i in range(3):
+                F[3 + i] -= E[b, i, 1] * m_fl + E[b, i, 2] * m_lg
     # fuselage rigid body at c: Gc = [I, -[c x]]
     m_f = prm[19]
     c0, c1, c2 = cg[0], cg[1], cg[2]
     for i in range(3):
         M[i, i] += m_f
-    M[0, 4] += m_f * c2
-    M[0, 5] -= m_f * c1
-    M[1, 3] -= m_f * c2
-    M[1, 5] += m_f * c0
-    M[2, 3] += m_f * c1
-    M[2, 4] -= m_f * c0
+    _add_skew(M, 0, 3, -m_f, c0, c1, c2)
+    if not exact:  # its lower block (symmetric)
+        _add_skew(M, 3, 0, m_f, c0, c1, c2)
     cn = c0 * c0 + c1 * c1 + c2 * c2
     cv = (c0, c1, c2)
     for i in range(3):
@@ -538,8 +567,13 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
         F[3] += mm0
         F[4] += mm1_
         F[5] += mm2_
-    # ---- symmetric positive definite solve (Cholesky, upper triangle filled above)
     n = 22
+    if not exact:
+        acc = _lu_solve(M, F)
+        if acc[0] != acc[0]:
+            return lam, 2
+        return lam, _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
+    # ---- symmetric positive definite solve (Cholesky, upper triangle filled above)
     for i in range(n):
         for k in range(i):
             M[i, k] = M[k, i]
@@ -563,12 +597,52 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
         for k in range(i):
             sy -= Lc[i, k] * yv[k]
         yv[i] = sy / Lc[i, i]
-    acc = np.empty(n)
+    acc = _upper_solve(Lc.T, yv)
+    return lam, _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
+
+
+@_njit
+def _lu_solve(M, F):
+    """M x = F by Gaussian elimination with partial pivoting (M, F overwritten); NaN if singular."""
+    n = F.shape[0]
+    for j in range(n):
+        piv = j
+        for i in range(j + 1, n):
+            if abs(M[i, j]) > abs(M[piv, j]):
+                piv = i
+        if not abs(M[piv, j]) > 0.0:
+            out = np.empty(n)
+            out[:] = np.nan
+            return out
+        if piv != j:
+            for k in range(n):
+                M[j, k], M[piv, k] = M[piv, k], M[j, k]
+            F[j], F[piv] = F[piv], F[j]
+        for i in range(j + 1, n):
+            f = M[i, j] / M[j, j]
+            if f != 0.0:
+                for k in range(j, n):
+                    M[i, k] -= f * M[j, k]
+                F[i] -= f * F[j]
+    return _upper_solve(M, F)
+
+
+@_njit
+def _upper_solve(U, y):
+    """U x = y for upper-triangular U (back substitution)."""
+    n = y.shape[0]
+    x = np.empty(n)
     for i in range(n - 1, -1, -1):
-        sa = yv[i]
+        sx = y[i]
         for k in range(i + 1, n):
-            sa -= Lc[k, i] * acc[k]
-        acc[i] = sa / Lc[i, i]
+            sx -= U[i, k] * x[k]
+        x[i] = sx / U[i, i]
+    return x
+
+
+@_njit
+def _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om):
+    """Body and multiblade accelerations into xdot; returns status OK."""
     # ---- blade accelerations -> multiblade (eq. 9 inverse)
     rhs = np.empty((4, 4))
     for b in range(4):
@@ -593,7 +667,7 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
                 sm += T[b, c] * wts[c] * rhs[b, j]
             xdot[9 + 8 * j + 2 * c] = qd_mb[j, c]
             xdot[10 + 8 * j + 2 * c] = sm
-    return lam, 0
+    return 0
 
 
 @_njit

@@ -22,7 +22,12 @@ EPS = 1e-5
 
 
 def _jac(
-    params: HelicopterParams, x0, u0, eps: float, lam_fixed: float | None = None
+    params: HelicopterParams,
+    x0,
+    u0,
+    eps: float,
+    lam_fixed: float | None = None,
+    lamc_fixed: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Central differences, all perturbed states evaluated as one batch (model.averaged_batch)."""
     s = nondimensional_scale(params.omega, params.radius)
@@ -34,7 +39,7 @@ def _jac(
     X[n + np.arange(n), np.arange(n)] -= hx
     U[2 * n + np.arange(m), np.arange(m)] += eps
     U[2 * n + m + np.arange(m), np.arange(m)] -= eps
-    F = model.averaged_batch(params, X, U, lambda_fixed=lam_fixed)
+    F = model.averaged_batch(params, X, U, lambda_fixed=lam_fixed, lambdac_fixed=lamc_fixed)
     A = ((F[:n] - F[n : 2 * n]) / (2 * hx)[:, None]).T
     B = ((F[2 * n : 2 * n + m] - F[2 * n + m :]) / (2 * eps)).T
     return A, B
@@ -58,12 +63,13 @@ def linearize(
     if inflow not in ("eliminated", "frozen"):
         raise LinearizationError(f"inflow: 'eliminated' or 'frozen', got {inflow!r}")
     lam = float(trim_result.inflow["lambda0"]) if inflow == "frozen" else None
+    lamc = float(trim_result.inflow["lambdac"]) if inflow == "frozen" else None
     x0 = np.asarray(trim_result.x_trim, dtype=float)
     u0 = np.asarray(trim_result.u_trim, dtype=float)
-    A, B = _jac(params, x0, u0, eps, lam)
+    A, B = _jac(params, x0, u0, eps, lam, lamc)
     err = float("nan")
     if check:
-        A2, B2 = _jac(params, x0, u0, 0.5 * eps, lam)
+        A2, B2 = _jac(params, x0, u0, 0.5 * eps, lam, lamc)
         # Richardson: error of the finer estimate ~ (A - A2) / 3
         M1, M2 = np.hstack([A, B]), np.hstack([A2, B2])
         row = np.maximum(np.abs(M2).max(axis=1, keepdims=True), 1e-12)

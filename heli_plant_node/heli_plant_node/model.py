@@ -13,6 +13,12 @@ lag spring and damper, bending springs and dampers).  The blade accelerations ar
 multiblade coordinates (eq. 9) by q'' = T q_mb'' + 2 Omega T' q_mb' + Omega^2 T'' q_mb (constant
 Omega); premultiplying the blade rows by T^T instead would give the same solution.
 
+The paper's formulation (params.segment_outboard_loads = 0, the `paper` configuration) replaces
+the test vectors G_P^T by H_P^T: a segment row keeps its own strips only (rotor.test_mask), and
+the airframe moment rows take the blade loads about the hinge, r_hinge x (F_aero,P - dm a_P), plus
+the hinge reactions on the hub (flap spring K_beta beta about -e_t, lag spring and damper about
+-e_u): a free-body split into hub and blades.  M = sum_P dm H_P^T G_P is then not symmetric.
+
 The inflow (eqs. 10-11) is eliminated by an inner bracketed solve on lambda_0 at each evaluation
 (inflow.solve_momentum: always converges; branch and validity limits documented there).
 
@@ -112,13 +118,14 @@ def evaluate(
     average: bool,
     lambda_guess: float | None = None,
     lambda_fixed: float | np.ndarray | None = None,
+    lambdac_fixed: float | None = None,
 ) -> Evaluation:
     """The model at azimuths psi (K,); average=True gives the constant-coefficient model.
 
     x (41,) and u (4,), or batches x (B, 41) and u (B, 4): the cases (state b, azimuth k) are
     evaluated together (used by trim and linearisation); xdot is then (B, 41) averaged or
     (B, K, 41) periodic.  lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen
-    inflow" study only; lambda_c still follows eq. 10 with the held lambda_0).
+    inflow" study only); lambdac_fixed: hold lambda_c (m/s) too instead of eq. 10.
     """
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
@@ -149,6 +156,8 @@ def evaluate(
     def residual(lam: np.ndarray, full: bool = False) -> tuple[np.ndarray, object]:
         lam_n = np.repeat(lam, K) if average else lam
         chi, lamc = inflow_mod.wake_skew(params, vel_sn, lam_n)
+        if lambdac_fixed is not None:
+            lamc = np.full_like(lamc, lambdac_fixed)
         aero = ctx.loads(lam_n, lamc) if full else None
         t_n = aero.thrust if full else ctx.thrust(lam_n, lamc)
         t = t_n.reshape(B, K).mean(axis=1) if average else t_n
@@ -208,8 +217,22 @@ def _assemble(
     f_pt = f_aero - dm * kin.a_rest
     Gf = G.reshape(N, -1, N_Z)
     Gs = Gf * geo.sqrt_dm_rows[None, :, None]
-    M = np.swapaxes(Gs, 1, 2) @ Gs  # sum_P dm G_P^T G_P
-    F = (np.swapaxes(Gf, 1, 2) @ f_pt.reshape(N, -1, 1))[..., 0]
+    hub_free_body = not geo.test_mask.all()
+    if not hub_free_body:
+        Ht, Hs = Gf, Gs  # test vectors = virtual displacements (rotor.test_mask)
+    else:
+        H = G.copy()
+        for b in range(N_BLADES):
+            H[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] *= geo.test_mask[None, :, None, :]
+        # airframe moment rows: the blade loads act at the hinge (rotor.hub_loads docstring)
+        rh = kin.r_hinge[:, :, None, :]
+        H[..., 0, 4], H[..., 0, 5] = rh[..., 2], -rh[..., 1]
+        H[..., 1, 3], H[..., 1, 5] = -rh[..., 2], rh[..., 0]
+        H[..., 2, 3], H[..., 2, 4] = rh[..., 1], -rh[..., 0]
+        Ht = H.reshape(N, -1, N_Z)
+        Hs = Ht * geo.sqrt_dm_rows[None, :, None]
+    M = np.swapaxes(Hs, 1, 2) @ Gs  # sum_P dm H_P^T G_P
+    F = (np.swapaxes(Ht, 1, 2) @ f_pt.reshape(N, -1, 1))[..., 0]
 
     # blade springs and dampers (generalised forces on the individual blade rows)
     k_b, k_z = params.flap_spring, params.lag_spring
@@ -222,6 +245,11 @@ def _assemble(
         [-k_b * q[..., 0] + m1, -k_z * q[..., 1] - c_z * qd[..., 1], -m1 + m2, -m2], -1
     )
     F[:, 6:] += q_spring.reshape(N, -1)
+    if hub_free_body:  # hinge reactions on the hub: flap about -e_t, lag about -e_u
+        m_flap = k_b * q[..., 0]
+        m_lag = k_z * q[..., 1] + c_z * qd[..., 1]
+        F[:, 3:6] -= np.einsum("kbi,kb->ki", kin.E[..., 1], m_flap)
+        F[:, 3:6] -= np.einsum("kbi,kb->ki", kin.E[..., 2], m_lag)
 
     # fuselage rigid body at c, gravity, fuselage aero, tail
     c = mp.fuselage_cg
@@ -272,6 +300,7 @@ def averaged_batch(
     U: np.ndarray,
     lambda_fixed: float | None = None,
     chunk: int = 16,
+    lambdac_fixed: float | None = None,
 ) -> np.ndarray:
     """Constant-coefficient dx/dt for many states at once, (B, 41) -> (B, 41)."""
     X = np.atleast_2d(np.asarray(X, dtype=float))
@@ -280,7 +309,9 @@ def averaged_batch(
     out = np.empty_like(X)
     for i in range(0, X.shape[0], chunk):
         sl = slice(i, i + chunk)
-        out[sl] = evaluate(params, X[sl], U[sl], az, True, lambda_fixed=lambda_fixed).xdot
+        out[sl] = evaluate(
+            params, X[sl], U[sl], az, True, lambda_fixed=lambda_fixed, lambdac_fixed=lambdac_fixed
+        ).xdot
     return out
 
 

@@ -1,7 +1,9 @@
-"""The numbers the paper prints (eq. 25 trims, Table 1 modes, appendix B_p, MPC examples).
+"""The numbers the paper prints (eq. 25 trims, Table 1 modes, appendix A_p rows and B_p, MPC
+examples).
 
 Copied verbatim from the paper's validation_targets.yaml and appendix_B_matrices.yaml into
-config/paper/, so validation and tests work from a plain clone or an installed package.
+config/paper/, so validation and tests work from a plain clone or an installed package;
+config/paper/appendix_A_rows.yaml holds the A_p rows we could read (its header says how).
 """
 
 from __future__ import annotations
@@ -52,3 +54,10 @@ def eq25_trim(condition: str) -> dict[str, float]:
     """The eq. 25 trim as name -> value ("hover" or "level_80kt")."""
     t = validation_targets()
     return dict(zip(t["trim_unknowns"], t["trims"][condition], strict=True))
+
+
+def appendix_a_rows(condition: str) -> dict[str, dict[str, float]]:
+    """Readable appendix A_p entries (nondimensional) as row -> column -> value, for "level_40kt"
+    or "hover_1kt" (config/paper/appendix_A_rows.yaml)."""
+    rows = _load("appendix_A_rows.yaml")[condition]
+    return {r: {c: float(v) for c, v in cols.items() if c != "line"} for r, cols in rows.items()}

@@ -48,6 +48,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "bend_spring_2": ("pos", "N m/rad"),
     "bend_damper_1": ("nonneg", "N m s/rad"),
     "bend_damper_2": ("nonneg", "N m s/rad"),
+    "segment_outboard_loads": ("nonneg", "-"),
     "profile_drag": ("nonneg", "-"),
     "drag_rise": ("nonneg", "1/rad^2"),
     "hub_height": ("pos", "m"),
@@ -115,6 +116,7 @@ class HelicopterParams:
     bend_spring_2: float
     bend_damper_1: float
     bend_damper_2: float
+    segment_outboard_loads: float
     profile_drag: float
     drag_rise: float
     hub_height: float
@@ -173,6 +175,11 @@ class HelicopterParams:
         if not -1.0 <= self.fuselage_lift_factor <= 1.0:
             raise ConfigError(
                 "fuselage_lift_factor: in [-1, 1] (+1 Munk slender-body, -1 eq. 12 literal)"
+            )
+        if self.segment_outboard_loads not in (0.0, 1.0):
+            raise ConfigError(
+                "segment_outboard_loads: 1 (each segment row carries the loads of the segments"
+                " outboard of it, exact) or 0 (its own strips only, as the paper's A_p implies)"
             )
         if self.wake_skew_w_sign not in (-1.0, 1.0):
             raise ConfigError("wake_skew_w_sign: +1 (paper eq. 10: w + lambda_0) or -1")

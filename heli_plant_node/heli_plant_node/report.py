@@ -8,31 +8,32 @@ from typing import Any
 import numpy as np
 
 CONTRADICTIONS = (
+    "Blade and hub equations of the paper (`paper` configuration): its readable 40 kt A_p rows"
+    " (config/paper/appendix_A_rows.yaml) are reproduced only if each blade segment's equation"
+    " holds the moments of its own strips about its inner joint (no shear from the outboard"
+    " segments) and the airframe takes the blade loads at the hinge plus the hinge-spring"
+    " reactions (rotor.test_mask, model.py); with three equal segments and no hinge offset this"
+    " gives the printed root-flap and bending stiffness, damping and control entries within a few"
+    " per cent, the exact (Lagrange) equations leave them 20-40 % off.  This is not the exact"
+    " dynamics of a segmented blade: `padfield` keeps the exact equations.",
     "Hover phi_A and beta_s (eq. 25: -0.0057, 0.0021): they balance a tail-rotor side force of"
     " only ~0.4 kN, while the printed yaw balance (theta_T = 0.0952, ~30 kN m rotor torque at a"
-    " ~9 m arm) needs ~3.4 kN (model_data.md note 6); our trim balances both, so phi_A ~ -0.045.",
-    "Hover beta_0 (0.047): with the A- graded flap inertia and spring, the hinge moment of the"
-    " hover thrust over I_beta Omega^2 + K_beta gives ~0.07; the printed value needs a ~40 %"
-    " stiffer flap hinge.",
+    " ~9 m arm) needs ~3.4 kN (model_data.md note 6); our trim balances both (phi_A ~ -0.03), and"
+    " the lateral cyclic theta_c follows the lateral flapping.",
     "80 kt theta_A - beta_c = -0.0015 rad in eq. 25: a level tip-path plane, i.e. no propulsive"
-    " tilt although the fuselage has drag; our trim tilts the disc ~0.03 rad forward, with less"
-    " collective (0.21, Padfield's Puma ~0.2) than the printed 0.249.",
-    "Appendix B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39, 0.39) is"
-    " only possible with a frozen inflow; our default eliminates the inflow (eq. 11), which"
-    " reduces the collective column by the inflow feedback, so B is reported both ways.",
+    " tilt although the fuselage has drag; our trim tilts the disc ~0.02 rad forward, with less"
+    " collective (0.22, Padfield's Puma ~0.2) than the printed 0.249.",
+    "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
+    " 0.39), the hover heave mode and the w and u columns of the A_p rotor rows are only"
+    " reproduced with the inflow (lambda_0 and lambda_c) held at trim; our default eliminates the"
+    " inflow (eq. 11), so A and B are reported both ways.",
     "40 kt lag rows of B_p stay at the hover value (0.091-0.096); ours halve with the inflow"
     " velocity U_P (the in-plane force dL U_P / U_T of eq. 7), as the paper's own trims say the"
     " inflow does (lambda_0 11.3 m/s in hover, 3.3 m/s at 80 kt).",
-    "40 kt bending rows of B_p, cross terms (collective rows from theta_s, sine rows from"
-    " theta_0): ours are ~20 % lower while the root-flap cross terms agree within 1 %; not"
-    " explained, and no segment split reaches them (fractions 0.2-0.35: -17 to -21 %).",
-    "Table 1: the paper's 'our model' column is not reproduced within 15 % / 0.05; the kinds of"
-    " modes are (two unstable hover oscillations, stable real modes); see the tables above."
-    " Table 1 and eq. 25 ask for opposite hub stiffness: the hover roll/pitch pair -1.0 +- 0.34i"
-    " needs a soft hub (ours -2.55 +- 0.32i with the 0.285 m hinge offset, -1.24 +- 0.76i"
-    " without), the hover coning 0.047 a stiff one (ours 0.070).  A joint fit of every"
-    " unpublished value to both (tools/calibrate_model.py --joint) reaches 2 of 10 modes with"
-    " seven values on their physical bounds and worse trims, so the YAML keeps the trim fit.",
+    "Table 1: the paper's 'our model' column is reproduced only in part (tables above): with the"
+    " inflow frozen the hover 1st mode and the heave mode match; the 80 kt modes are all stable"
+    " as in Table 1 but not within 15 % / 0.05.  The paper's yaw-rate entries of the blade rows"
+    " are ~1e-4 (ours up to 0.2): its blade kinematics seem to leave out the fuselage yaw rate.",
     "Hover chi, lambda_c: the paper's 'hover' speed is not printed; 0.534 kt is inferred from"
     " its chi = 0.0237 (model_data.md note 3).",
 )
@@ -156,6 +157,19 @@ def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
                 f"| {e['state']} | {e['input']} | {e['paper']:.4g} | {e['eliminated']:.4g} | "
                 f"{e['eliminated_error']:+.2f} | {e['frozen']:.4g} | {e['frozen_error']:+.2f} |"
             )
+        lines.append("")
+    for key, entries in result.get("A_rows", {}).items():
+        lines += [
+            f"## A against the readable appendix A_p rows {key} (frozen inflow)",
+            "",
+            "| state | column | paper | ours | err |",
+            "|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {e['state']} | {e['column']} | {e['paper']:.4g} | {e['ours']:.4g} | "
+            f"{e['error']:+.2f} |"
+            for e in entries
+        ]
         lines.append("")
     lines += (
         ["## Where the paper's numbers cannot all be met (and why)", ""]

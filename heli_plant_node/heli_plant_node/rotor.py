@@ -62,6 +62,7 @@ class RotorGeometry:
     blade_offsets: np.ndarray  # (4,) psi_i - psi
     signs: np.ndarray  # (4,) (-1)^i, i = 1..4
     sqrt_dm_rows: np.ndarray  # (4 * 9 * 3,) sqrt(dm) per row of the stacked point Jacobians
+    test_mask: np.ndarray  # (9, 4): 1 where point p's loads enter blade row j (see test_mask())
 
 
 @lru_cache(maxsize=16)
@@ -103,7 +104,32 @@ def geometry(params: HelicopterParams) -> RotorGeometry:
         blade_offsets=-0.5 * np.pi * (i - 1),
         signs=(-1.0) ** i,
         sqrt_dm_rows=np.repeat(np.tile(np.sqrt(params.blade_line_density * dr), N_BLADES), 3),
+        test_mask=test_mask(seg, params.segment_outboard_loads == 1.0),
     )
+
+
+def test_mask(seg: np.ndarray, outboard_loads: bool) -> np.ndarray:
+    """Which span points' loads enter each blade row: (9 points, 4 dof) of 0/1.
+
+    Exact (outboard_loads): the virtual displacement dr_P/dq_j is used as it is, so the row of
+    segment m carries the moments about its inner joint of its own strips and of every strip
+    outboard of it (the shear transmitted through the joint): Lagrange's equations of the chain.
+    Paper (not outboard_loads): the row of segment m keeps its own strips only (a moment balance of
+    the segment alone about its inner joint, with the joint springs).  This is what the paper's
+    A_p rows imply: with three equal segments and no hinge offset it reproduces the printed 40 kt
+    root-flap and bending rows (stiffness, damping, w and control columns) within a few per cent,
+    which the exact equations cannot (tools/calibrate_model.py, stage 1).  The lag row is the whole
+    blade in both.  The airframe rows then follow the same free-body view (model._assemble): the
+    blade loads act on the hub at the hinge, plus the flap and lag hinge reactions; this is what
+    the paper's 40 kt q row shows (pitch moment per unit beta_c -0.005, ours -0.003, where the
+    whole-system balance with these blade rows gives +0.085).  With the exact equations the
+    whole-system balance is used, which is the same thing.
+    """
+    mask = np.ones((9, N_DOF))
+    if not outboard_loads:
+        for m, j in enumerate(SEGMENT_DOF):
+            mask[:, j] = seg == m
+    return mask
 
 
 # ---------------------------------------------------------------- multiblade transform (eq. 9)
@@ -148,6 +174,7 @@ class BladeKinematics:
     n_hat: np.ndarray  # (K,4,9,3) normal unit vector (rotating basis)
     psi_i: np.ndarray  # (K,4)
     r_hub_station: np.ndarray  # (K,4,9) radial distance from the hub centre (for lambda)
+    r_hinge: np.ndarray  # (K,4,3) flap/lag hinge position, body
 
 
 def kinematics(
@@ -223,7 +250,8 @@ def kinematics(
     t_hat = -D[:, :, segs, 2, :]
     n_hat = cross(D[:, :, segs, 0, :], t_hat)
     p = P[..., 0, :]
-    return BladeKinematics(E, r, v, a_rest, J, t_hat, n_hat, psi_i, p[..., 0])
+    r_hinge = geo.r_hub + params.hinge_offset * E[..., 0]
+    return BladeKinematics(E, r, v, a_rest, J, t_hat, n_hat, psi_i, p[..., 0], r_hinge)
 
 
 @dataclass

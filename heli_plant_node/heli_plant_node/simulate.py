@@ -4,8 +4,10 @@ One tick is 1 rad of rotor azimuth (dt = 1/Omega); each tick is split into ``sub
 Runge-Kutta steps of the periodic model :func:`model.evaluate` at the current rotor azimuth psi
 (psi advances by Omega h per step).  The input is held over the tick (zero-order hold).  RK4's
 stability bound |lambda h| < ~2.8 on the fastest rotor mode (flapwise bending, |lambda| about
-8.7 per rev in the fixed frame for the `paper` configuration) needs h < 0.32 rad, so the default is
-4 substeps (h = 0.25 rad); tests/model/test_simulate.py shows the 4th-order convergence.
+6.7 per rev for `paper`, 8.8 for `padfield`) needs h < 0.32 rad; accuracy sets the default of
+6 substeps (h = 1/6 rad): after one tick of a collective and cyclic step the tip-segment flap rate
+is within 0.4 % of a 128-substep reference (2.2 % with 4); tests/model/test_simulate.py shows the
+4th-order convergence.
 
 Domain.  After every substep the state is checked against the model's domain and a ModelError
 names what left it (never a silent NaN): non-finite values; |theta| >= 1.5 rad (the Euler-angle
@@ -37,7 +39,7 @@ class NonlinearPlant:
         self,
         params: HelicopterParams,
         trim_result: TrimResult,
-        substeps: int = 4,
+        substeps: int = 6,
         backend: str = "auto",
     ) -> None:
         if int(substeps) < 1:

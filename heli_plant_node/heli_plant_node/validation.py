@@ -1,4 +1,5 @@
-"""Comparison of the model with the paper's printed numbers (eq. 25, Table 1, appendix B_p).
+"""Comparison of the model with the paper's printed numbers (eq. 25, Table 1, appendix A_p rows
+and B_p).
 
 Flight modes are the eigenvalues of A whose eigenvectors lie mostly in the 9 fuselage states (in
 the paper's nondimensional scaling); each Table 1 entry is matched to one of them by a minimum-cost
@@ -19,7 +20,7 @@ from scipy.optimize import linear_sum_assignment
 
 from .linear_model import LinearModel
 from .linearize import linearize
-from .paper_data import appendix_b, validation_targets
+from .paper_data import appendix_a_rows, appendix_b, validation_targets
 from .params import HelicopterParams, load_helicopter
 from .states import STATE_NAMES, nondimensional_scale
 from .trim import TrimResult, trim
@@ -181,6 +182,24 @@ def b_comparison(params: HelicopterParams) -> dict:
     return out
 
 
+def a_comparison(params: HelicopterParams, tr: dict[str, TrimResult] | None = None) -> dict:
+    """Our nondimensional A (frozen inflow, as the paper's rows imply: lambda_0 and lambda_c held)
+    against the readable appendix A_p entries (paper_data.appendix_a_rows)."""
+    out = {}
+    for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
+        r = tr[key] if tr else trim(params, cond)
+        a = linearize(params, r, inflow="frozen", check=False).nondimensional()[0]
+        entries = []
+        for row, cols in appendix_a_rows(key).items():
+            for col, v in cols.items():
+                o = float(a[STATE_NAMES.index(row), STATE_NAMES.index(col)])
+                entries.append(
+                    {"state": row, "column": col, "paper": v, "ours": o, "error": o / v - 1.0}
+                )
+        out[key] = entries
+    return out
+
+
 def validate(config: str | HelicopterParams, out_dir: str | Path) -> dict:
     """Everything above for one configuration; writes validation.json, report.md and PNGs."""
     params = config if isinstance(config, HelicopterParams) else load_helicopter(config)
@@ -191,6 +210,7 @@ def validate(config: str | HelicopterParams, out_dir: str | Path) -> dict:
         "trims": trim_comparison(params),
         "modes": mode_comparison(params),
         "B": b_comparison(params),
+        "A_rows": a_comparison(params),
     }
     (out / "validation.json").write_text(json.dumps(result, indent=1))
     from .report import write_plots, write_report  # matplotlib only when writing

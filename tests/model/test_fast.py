@@ -68,7 +68,7 @@ def test_plant_trajectories_agree(condition):
     dev = np.abs(a.deviation)
     assert dev[0:3].max() > 0.1  # the inputs really move the aircraft
     np.testing.assert_allclose(b.state, a.state, rtol=1e-10, atol=1e-10 * dev.max())
-    assert b.evaluations == a.evaluations == 27 * 16
+    assert b.evaluations == a.evaluations == 27 * 4 * a.substeps  # 4 RK4 stages per substep
 
 
 def test_compiled_path_raises_model_errors():
@@ -84,3 +84,20 @@ def test_compiled_path_raises_model_errors():
         plant.step(r.u_trim)
     with pytest.raises(ModelError, match="backend"):
         NonlinearPlant(p, r, backend="fortran")
+
+
+def test_agreement_without_outboard_segment_loads():
+    """The paper's segment equations (rotor.test_mask, non-symmetric mass matrix, LU solve)."""
+    p = load_helicopter("paper", segment_outboard_loads=0.0)
+    r = trim.trim(p, "level:80kt")
+    rng = np.random.default_rng(5)
+    for _ in range(6):
+        x = r.x_trim + rng.normal(size=41) * _SCALE
+        u = r.u_trim + rng.normal(size=4) * 0.03
+        psi = rng.uniform(-10.0, 200.0)
+        ev = model.evaluate(p, x, u, np.array([psi]), average=False, lambda_guess=5.0)
+        xd, lam = fast.periodic_derivatives(p, x, u, psi, 5.0)
+        _agree(xd, ev.xdot[0])
+    exact = load_helicopter("paper", segment_outboard_loads=1.0)
+    ev1 = model.evaluate(exact, x, u, np.array([psi]), average=False, lambda_guess=5.0)
+    assert np.abs(ev1.xdot[0] - ev.xdot[0]).max() > 1.0  # the two formulations differ

@@ -29,11 +29,14 @@ def test_rk4_converges_at_fourth_order(setup):
     p, res = setup
     du = np.array([0.02, 0.01, -0.01, 0.02])
     ref = _run(p, res, 128, 1, du)
-    e4, e8, e16 = (np.abs(_run(p, res, n, 1, du) - ref).max() for n in (4, 8, 16))
+    e8, e16 = (np.abs(_run(p, res, n, 1, du) - ref).max() for n in (8, 16))
     # 4th order once h is in the asymptotic range (ratio ~16 per halving); at the default
-    # 4 substeps the fastest bending mode (|lambda h| ~ 2.2) is pre-asymptotic but small
+    # 6 substeps (|lambda h| ~ 1.1 on the fastest bending mode) the error after one tick is
+    # under 1 % of the response (0.4 %; 2.2 % with 4 substeps, which is why 6 is the default)
     assert e16 < e8 / 10
-    assert e4 < 1e-2 * np.abs(ref).max()  # under 1 % of the response after one tick
+    assert NonlinearPlant(p, res).substeps == 6
+    e6 = np.abs(_run(p, res, 6, 1, du) - ref).max()
+    assert e6 < 1e-2 * np.abs(ref).max()
 
 
 def test_nonlinear_plant_follows_the_linear_model_for_small_inputs(setup):

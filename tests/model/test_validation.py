@@ -23,57 +23,48 @@ def _ours(params, cond):
     return dict(zip(validation_targets()["trim_unknowns"], res.eq24_vector()))
 
 
-HOVER_OK = ("theta_0", "theta_c", "theta_s", "theta_T", "theta_A", "beta_c")
+HOVER_OK = ("theta_0", "theta_s", "theta_T", "theta_A", "beta_0", "beta_c")
+#: blade shape (bending segments): not in the issue's list, checked because the paper prints them
+SEGMENTS = ("beta2_0", "beta2_c", "beta3_0", "beta3_c")
 
 
 def test_hover_trim_against_eq25(params):
     ours, paper = _ours(params, "hover"), eq25_trim("hover")
-    for k in HOVER_OK:
+    for k in HOVER_OK + SEGMENTS:
         assert ours[k] == pytest.approx(paper[k], abs=0.01), k
     for k in ("lambda_0", "lambda_c", "chi"):
         assert ours[k] == pytest.approx(paper[k], rel=0.05), k
     # Pinned (contradiction, model_data.md note 6): the printed phi_A = -0.0057 and beta_s =
     # 0.0021 balance a tail-rotor side force of only ~0.4 kN, while the printed yaw balance
     # (theta_T = 0.0952 with a ~30 kN m rotor torque at a 9 m arm) needs ~3.4 kN.  Our model
-    # balances both, so the bank angle follows from F_tail / W.
+    # balances both: bank angle and lateral flapping follow from the tail force, and the lateral
+    # cyclic theta_c from the lateral flapping (a centre-spring rotor in hover: the cyclic change
+    # is about the flapping change, here 0.018 against 0.015).
     f_tail = params.tail_thrust_gain * ours["theta_T"]
     assert f_tail > 3000.0
-    assert ours["phi_A"] == pytest.approx(-0.0453, abs=0.005)
-    assert ours["beta_s"] == pytest.approx(0.0132, abs=0.005)
-    # Pinned: root coning 0.070 (paper 0.047).  With the A- graded I_beta and K_beta the hinge
-    # moment of the hover thrust (~T/4 at ~0.7 R) over the centrifugal stiffness I_beta Omega^2
-    # + K_beta gives ~0.075; the paper's value needs a ~40 % stiffer flap hinge.
-    assert ours["beta_0"] == pytest.approx(0.0697, abs=0.005)
-    tip_moment = params.mass * params.gravity / 4 * 0.7 * params.blade_length
-    assert ours["beta_0"] == pytest.approx(
-        tip_moment / (params.flap_inertia * params.omega**2 + params.flap_spring), rel=0.15
-    )
+    assert ours["phi_A"] == pytest.approx(-0.0323, abs=0.005)
+    assert ours["beta_s"] == pytest.approx(0.0168, abs=0.005)
+    assert ours["theta_c"] == pytest.approx(0.0275, abs=0.005)
+    d_cyc, d_flap = ours["theta_c"] - paper["theta_c"], ours["beta_s"] - paper["beta_s"]
+    assert d_cyc == pytest.approx(d_flap, rel=0.5)
 
 
 def test_80kt_trim_against_eq25(params):
     ours, paper = _ours(params, "level:80kt"), eq25_trim("level_80kt")
-    for k in ("theta_T", "phi_A", "beta_s"):
+    for k in ("theta_s", "theta_T", "beta_0", "beta_c", "beta_s", "beta2_0", "beta3_0"):
         assert ours[k] == pytest.approx(paper[k], abs=0.01), k
     for k in ("lambda_0", "lambda_c", "chi"):
         assert ours[k] == pytest.approx(paper[k], rel=0.05), k
     # Pinned (contradiction): the printed 80 kt tip-path plane is level with the horizon
     # (theta_A - beta_c = -0.0015 rad), i.e. no propulsive thrust tilt although the fuselage has
-    # drag; our trim tilts the disc forward by beta_c - theta_A ~ 0.035 rad to balance the drag
-    # and needs less collective (0.214, Padfield's Puma ~0.2) than the printed 0.249.
-    # theta_c (ours 0.048, printed 0.024) is pinned but NOT explained by this: our lateral disc
-    # tilt beta_s matches the printed one, and the larger coning (4/3 mu beta_0) accounts for only
-    # ~0.003 rad of the difference.
+    # drag; our trim tilts the disc forward by beta_c - theta_A ~ 0.02 rad to balance the drag
+    # and needs less collective (0.221, Padfield's Puma ~0.2) than the printed 0.249.
+    # theta_c (ours 0.064, printed 0.024) and phi_A (ours -0.018, printed -0.0035) are pinned but
+    # NOT explained by this: the lateral flapping beta_s matches the printed one.
     tilt = ours["beta_c"] - ours["theta_A"]
-    assert 0.02 < tilt < 0.05
+    assert 0.01 < tilt < 0.04
     assert abs(paper["beta_c"] - paper["theta_A"]) < 0.002  # data pin: the printed contradiction
-    pinned = {
-        "theta_0": 0.2135,
-        "theta_c": 0.0476,
-        "theta_s": -0.0916,
-        "theta_A": 0.0105,
-        "beta_0": 0.0646,
-        "beta_c": 0.0404,
-    }
+    pinned = {"theta_0": 0.2211, "theta_c": 0.0637, "theta_A": 0.0171, "phi_A": -0.0176}
     for k, v in pinned.items():
         assert ours[k] == pytest.approx(v, abs=0.005), k
 
@@ -86,16 +77,18 @@ def modes(params):
 def test_flight_modes_qualitatively_as_in_table1(modes):
     """Our eigenvalues beside Table 1 ("our model"): the same kinds of modes, pinned values.
 
-    Quantitative agreement (15 % / 0.05) is NOT reached (report: hover 1st mode +21 % frequency,
-    2nd -7 % but damping ratio +0.14; 80 kt worse).  What holds: hover has two unstable
-    oscillations and stable real modes as in Table 1.
+    Quantitative agreement (15 % / 0.05) is reached for one hover mode with the inflow frozen
+    (below), not in general (report: hover 1st mode +18 % frequency, 2nd +5 % but damping ratio
+    +0.085).  What holds: hover has two unstable oscillations and stable real modes, and every
+    80 kt flight mode is stable, as in Table 1.
     """
     hover = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
     m1, m2 = hover[(0.1753, 0.5816)], hover[(0.0779, 0.4357)]
     assert m1["ours"][0] > 0 and m1["ours"][1] > 0.3  # unstable oscillation
     assert m2["ours"][0] > 0 and m2["ours"][1] > 0.3  # unstable oscillation
     assert hover[(-0.1514, 0.0)]["ours"][0] < 0 and hover[(-0.1514, 0.0)]["ours"][1] == 0
-    assert abs(m1["freq_error"]) < 0.3 and abs(m2["freq_error"]) < 0.15
+    assert abs(m1["freq_error"]) < 0.25 and abs(m2["freq_error"]) < 0.15
+    assert max(z[0] for z in modes["level_80kt"]["flight_modes"]) < 0.0  # all stable at 80 kt
 
     # pinned values (rad/s)
     def key(z):
@@ -103,16 +96,21 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 
     got = np.array(sorted((complex(*z) for z in modes["hover"]["flight_modes"]), key=key))
     want = np.array(
-        sorted([-2.551 + 0.321j, 0.165 + 0.716j, 0.015 + 0.410j, -0.113, -0.343], key=key)
+        sorted([-1.713 + 0.238j, 0.202 + 0.689j, 0.042 + 0.461j, -0.109, -0.348], key=key)
     )
     np.testing.assert_allclose(got, want, atol=0.03)
 
 
-def test_frozen_inflow_reproduces_the_papers_heave_mode(modes):
-    """With lambda_0 frozen (as the paper's B_p implies) the hover heave subsidence moves from
-    -0.34 (Padfield -0.33) to -1.07, within 15 % of the paper's 4th mode -1.154."""
+def test_frozen_inflow_reproduces_the_papers_hover_modes(modes):
+    """With the inflow frozen (as the paper's A_p and B_p imply) the hover 1st mode is within
+    15 % / 0.05 of Table 1 (0.173 + 0.501i against 0.175 + 0.582i) and the heave subsidence moves
+    from -0.35 (Padfield -0.33) to -1.155 (the paper's 4th mode -1.154): ours is a pair with
+    damping ratio 0.999 there, not a real mode, so the strict match counts it as a miss."""
     frozen = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours_frozen_inflow"]}
-    assert frozen[(-1.154, 0.0)]["ok"]
+    assert frozen[(0.1753, 0.5816)]["ok"]
+    heave = frozen[(-1.154, 0.0)]
+    assert heave["ours"][0] == pytest.approx(-1.154, rel=0.02)
+    assert abs(heave["ours"][1]) < 0.06
     elim = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
     assert not elim[(-1.154, 0.0)]["ok"]
 
@@ -142,14 +140,14 @@ def test_b_against_appendix(bcomp):
     """
     hover = bcomp["hover_1kt"]
     for e in hover:
-        assert abs(e["frozen_error"]) <= 0.12, e
+        assert abs(e["frozen_error"]) <= 0.07, e
         if e["input"] != 0:  # cyclic columns do not move the mean inflow
-            assert abs(e["eliminated_error"]) <= 0.12, e
+            assert abs(e["eliminated_error"]) <= 0.07, e
     root = next(e for e in hover if e["state"] == "beta_0_dot" and e["input"] == 0)
     assert abs(root["eliminated"]) < 0.1
-    # 40 kt: flap and bending rows within 10 % on the diagonal; lag rows pinned: the paper's lag
+    # 40 kt: flap and bending rows within 2 % on the diagonal; lag rows pinned: the paper's lag
     # effectiveness stays 0.091-0.096 from hover to 40 kt, ours halves with the inflow velocity
-    # U_P (eq. 7: in-plane force dL U_P/U_T), so 40 kt lag rows are ~ -47 % (cross terms ~ -13 %).
+    # U_P (eq. 7: in-plane force dL U_P/U_T), so 40 kt lag rows are ~ -45 %.
     level = bcomp["level_40kt"]
     checked = {"diag": 0, "lag": 0, "lag_cross": 0, "bend_cross": 0, "root_cross": 0}
     for e in level:
@@ -159,23 +157,23 @@ def test_b_against_appendix(bcomp):
             or (e["state"][:-4].endswith("_s") and e["input"] == 2)
         )
         if diag and not e["state"].startswith("zeta"):
-            assert abs(e["frozen_error"]) <= 0.10, e
+            assert abs(e["frozen_error"]) <= 0.02, e
             checked["diag"] += 1
         if e["state"].startswith("zeta") and diag:
-            assert e["frozen_error"] == pytest.approx(-0.47, abs=0.08), e
+            assert e["frozen_error"] == pytest.approx(-0.45, abs=0.05), e
             checked["lag"] += 1
-        if e["state"].startswith("zeta") and not diag:  # lag cross terms, same U_P cause
-            assert e["frozen_error"] == pytest.approx(-0.135, abs=0.03), e
+        if e["state"].startswith("zeta") and not diag:
+            assert abs(e["frozen_error"]) <= 0.05, e
             checked["lag_cross"] += 1
         # Pinned, not explained: the bending rows' cross terms (collective rows from theta_s,
-        # sine rows from theta_0), which scale with the advance ratio, are ~20 % below the
-        # paper's, while the root-flap cross terms (0.159, 0.318) agree within 1 %; no segment
-        # split reaches them (segment fractions 0.2-0.35 all give -0.17 to -0.21).
+        # sine rows from theta_0), which scale with the advance ratio: segment 2 -8 %, segment 3
+        # -12 % (the exact segment equations give -20 % for both), while the root-flap cross
+        # terms (0.159, 0.318) agree within 3 %.
         if e["state"][:5] in ("beta2", "beta3") and not diag:
-            assert e["frozen_error"] == pytest.approx(-0.20, abs=0.05), e
+            assert e["frozen_error"] == pytest.approx(-0.10, abs=0.03), e
             checked["bend_cross"] += 1
         if e["state"][:5] == "beta_" and not diag:
-            assert abs(e["frozen_error"]) <= 0.02, e
+            assert abs(e["frozen_error"]) <= 0.04, e
             checked["root_cross"] += 1
     assert checked == {"diag": 9, "lag": 3, "lag_cross": 2, "bend_cross": 4, "root_cross": 2}
     assert sum(checked.values()) == len(level)
@@ -205,8 +203,11 @@ def test_floquet_exponents_at_80kt_match_the_constant_coefficient_model(params):
     """model_data.md: check the averaged (Gaonkar-Peters) model against Floquet at 80 kt.
 
     Real parts (damping) of the Floquet exponents of the periodic model agree with the
-    eigenvalues of the averaged linearisation for the flight modes and the flap, lag and slower
-    bending modes (the fastest bending mode, -2.75/rev, needs a finer monodromy integration).
+    eigenvalues of the averaged linearisation: the flight modes within 0.01/rev, the flap, lag
+    and slower bending modes within 0.035/rev (the fastest bending modes need a finer monodromy
+    integration).  The root-flap pair at -0.478 +- 1.995i/rev sits where Floquet exponents are
+    ambiguous (frequency ~ 2/rev): the periodic terms at mu = 0.2 split it into -0.511 and -0.464
+    (mean -0.487), which is the largest difference.
     """
     from heli_plant_node.linearize import linearize
     from heli_plant_node.validation import floquet_exponents
@@ -215,4 +216,31 @@ def test_floquet_exponents_at_80kt_match_the_constant_coefficient_model(params):
     fl = np.sort(floquet_exponents(params, r, steps_per_rev=48).real) / params.omega
     ev = np.sort(np.linalg.eigvals(linearize(params, r, check=False).A).real) / params.omega
     slow = ev > -1.5
-    np.testing.assert_allclose(fl[slow], ev[slow], atol=0.03)
+    np.testing.assert_allclose(fl[slow], ev[slow], atol=0.035)
+    flight = ev > -0.2
+    assert flight.sum() >= 15
+    np.testing.assert_allclose(fl[flight], ev[flight], atol=0.01)
+
+
+def test_papers_segment_equations_reproduce_its_a_rows(params):
+    """The readable 40 kt A_p rotor rows (config/paper/appendix_A_rows.yaml) pin down the paper's
+    blade equations: each segment row holds its own strips only (rotor.test_mask).  Our `paper`
+    configuration (calibrated to them, tools/calibrate_model.py stage 1) reproduces every
+    stiffness, damping, Coriolis and gyroscopic entry (|a| >= 0.5) within 10 %; with the exact
+    segment equations and the same values the root-flap stiffness and damping are 20-90 % off."""
+    from heli_plant_node.validation import a_comparison
+
+    rows = a_comparison(params)["level_40kt"]
+    big = [e for e in rows if abs(e["paper"]) >= 0.5]
+    assert len(big) == 36
+    for e in big:
+        assert abs(e["error"]) <= 0.10, e
+    exact = a_comparison(params.replace(segment_outboard_loads=1.0))["level_40kt"]
+    root = {e["column"]: e for e in exact if e["state"] == "beta_0_dot"}
+    assert abs(root["beta_0"]["error"]) > 0.5 and abs(root["beta_0_dot"]["error"]) > 0.15
+    # The airframe q row, pitch moment per unit longitudinal flapping: paper -0.005, ours -0.003
+    # with the hub free body of model.py (the whole-system balance with these blade rows gives
+    # +0.085, the wrong sign).  Pinned: sign and size; the paper's M_q (-0.008) is not reached
+    # (ours -0.0014).
+    q = {e["column"]: e for e in rows if e["state"] == "q"}
+    assert -0.006 < q["beta_c"]["ours"] < -0.002

@@ -1,8 +1,9 @@
 """Benchmark of the model core (prints figures; not a test).
 
 One periodic evaluation (numpy reference and numba-compiled, fast.py), one averaged
-(constant-coefficient) evaluation, one trim (hover and 80 kt from scratch), one linearisation
-(with the step-halving check), the real-time factor of NonlinearPlant at its default substeps on
+(constant-coefficient) evaluation, one trim (hover and 80 kt from scratch) and one linearisation
+(with the step-halving check), each on both back-ends (model.averaged_batch backend "numpy" and
+"auto" = numba), the real-time factor of NonlinearPlant at its default substeps on
 both back-ends, and the numba first-call times: cold (compiling into an empty cache, in a
 subprocess) and warm (loading the cache=True machine code).
 Run: python tools/bench_model.py [--config paper] [--no-compile-time] [--json]
@@ -11,6 +12,7 @@ Run: python tools/bench_model.py [--config paper] [--no-compile-time] [--json]
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import subprocess
@@ -92,18 +94,32 @@ def main(argv: list[str] | None = None) -> int:
             lambda: fast.periodic_derivatives(p, x, u, 0.3, lam), 2000
         )
         out["eval_periodic_ratio"] = out["eval_periodic_numpy_ms"] / out["eval_periodic_numba_ms"]
-    out["eval_averaged_ms"] = 1e3 * _best(lambda: model.averaged_derivatives(p, x, u), 50)
+    out["eval_averaged_numpy_ms"] = 1e3 * _best(lambda: model.averaged_derivatives(p, x, u), 50)
+    if fast.AVAILABLE:
+        xb, ub = x[None], u[None]
+        fast.averaged_batch(p, xb, ub)
+        out["eval_averaged_numba_ms"] = 1e3 * _best(lambda: fast.averaged_batch(p, xb, ub), 500)
 
     def fresh_trim(cond):
         trim._CACHE.clear()
         trim._POINTS.clear()
         return trim.trim(p, cond)
 
-    out["trim_hover_s"] = _best(lambda: fresh_trim("hover"), 3)
-    out["trim_80kt_from_scratch_s"] = _best(lambda: fresh_trim("level:80kt"), 2)
     r80 = trim.trim(p, "level:80kt")
-    out["linearize_s"] = _best(lambda: linearize(p, r80), 2)
-    out["linearize_no_check_s"] = _best(lambda: linearize(p, r80, check=False), 2)
+    batch = model.averaged_batch
+    for backend in ("numpy", "auto") if fast.AVAILABLE else ("numpy",):
+        # trim and linearize reach the averaged model through model.averaged_batch
+        model.averaged_batch = functools.partial(batch, backend=backend)
+        tag = "numpy" if backend == "numpy" else "numba"
+        out[f"trim_hover_{tag}_s"] = _best(lambda: fresh_trim("hover"), 3)
+        out[f"trim_80kt_from_scratch_{tag}_s"] = _best(lambda: fresh_trim("level:80kt"), 2)
+        out[f"linearize_{tag}_s"] = _best(lambda: linearize(p, r80), 2)
+        out[f"linearize_no_check_{tag}_s"] = _best(lambda: linearize(p, r80, check=False), 2)
+    model.averaged_batch = batch
+    if fast.AVAILABLE:
+        out["trim_80kt_plus_linearize_ratio"] = (
+            out["trim_80kt_from_scratch_numpy_s"] + out["linearize_numpy_s"]
+        ) / (out["trim_80kt_from_scratch_numba_s"] + out["linearize_numba_s"])
     out["sim_substeps"] = NonlinearPlant(p, r).substeps
     for cond, res in (("hover", r), ("80kt", r80)):
         rt_np, evals = _sim(p, res, "numpy", 27)

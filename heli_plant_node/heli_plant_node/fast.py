@@ -15,11 +15,15 @@ substep of :class:`simulate.NonlinearPlant` in one call.  Every line follows a n
 - mass matrix and right-hand side: model._assemble (sum over points of dm G^T G and G^T f, by
   blocks of G = [I, -[r x], dr/dq]), fuselage (fuselage.fuselage_loads), tail (tail.tail_loads),
   gravity and Euler kinematics (rigid_body); the 22 x 22 system is symmetric positive definite
-  (a mass matrix) and is solved by Cholesky.
+  (a mass matrix) and is solved by Cholesky, or, with the paper's segment equations
+  (segment_outboard_loads = 0, not symmetric), by LU with partial pivoting;
+- the constant-coefficient model (:func:`averaged`, :func:`averaged_batch`): the kinematics at
+  each of the n_azimuth azimuths once, one lambda_0 from the azimuth-mean thrust, the mean of the
+  accelerations (model.averaged_batch, which uses it for trim and linearisation).
 
 tests/model/test_fast.py checks agreement with model.evaluate to 1e-10 (relative) on random
-states in hover and at 80 kt, and of whole NonlinearPlant trajectories.  If numba is missing,
-AVAILABLE is False and the plant uses model.evaluate.
+states in hover and at 80 kt, of the averaged model, and of whole NonlinearPlant trajectories.
+If numba is missing, AVAILABLE is False and the plant uses model.evaluate.
 """
 
 from __future__ import annotations
@@ -57,7 +61,7 @@ _P_NAMES = (
 _I = {n: i for i, n in enumerate(_P_NAMES)}
 
 #: status codes returned by the compiled step
-OK, NOT_CONVERGED, NOT_FINITE = 0, 1, 2
+OK, NOT_CONVERGED, NOT_FINITE, OUT_OF_DOMAIN = 0, 1, 2, 3
 
 
 @lru_cache(maxsize=16)
@@ -117,29 +121,32 @@ def _add_skew(M, i0, j0, w, a0, a1, a2):
 @_njit
 def _thrust_and_loads(lam0, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm,
                       f_rot, full):  # fmt: skip
-    """Strip forces (rotor.AeroContext._strip / loads); returns the shaft-axis thrust."""
+    """Strip forces (rotor.AeroContext._strip / loads) at the K azimuths of the (K, 4, 9) arrays;
+    returns the azimuth-mean shaft-axis thrust."""
     a0 = prm[5]
     d0 = prm[6]
     d2 = prm[7]
     total = 0.0
-    for b in range(4):
-        for p in range(9):
-            lam = lam0 + lamc * coscyc[b, p]
-            ut = ut0[b, p] + lam * tz[b, p]
-            up = up0[b, p] + lam * nz[b, p]
-            th = theta[b, p]
-            q = qdr[p]
-            normal = q * a0 * (th * ut * ut - up * ut)
-            lift_phi = q * a0 * (th * ut * up - up * up)
-            e = th * ut - up
-            drag = q * (d0 * ut * ut + d2 * e * e)
-            chordwise = lift_phi + drag
-            total += normal * nz[b, p] - chordwise * tz[b, p]
-            if full:
-                f_rot[b, p, 0] = normal * nx[b, p] - chordwise * tx[b, p]
-                f_rot[b, p, 1] = normal * ny[b, p] - chordwise * ty[b, p]
-                f_rot[b, p, 2] = normal * nz[b, p] - chordwise * tz[b, p]
-    return total
+    n_az = ut0.shape[0]
+    for k in range(n_az):
+        for b in range(4):
+            for p in range(9):
+                lam = lam0 + lamc * coscyc[k, b, p]
+                ut = ut0[k, b, p] + lam * tz[k, b, p]
+                up = up0[k, b, p] + lam * nz[k, b, p]
+                th = theta[k, b, p]
+                q = qdr[p]
+                normal = q * a0 * (th * ut * ut - up * ut)
+                lift_phi = q * a0 * (th * ut * up - up * up)
+                e = th * ut - up
+                drag = q * (d0 * ut * ut + d2 * e * e)
+                chordwise = lift_phi + drag
+                total += normal * nz[k, b, p] - chordwise * tz[k, b, p]
+                if full:
+                    f_rot[k, b, p, 0] = normal * nx[k, b, p] - chordwise * tx[k, b, p]
+                    f_rot[k, b, p, 1] = normal * ny[k, b, p] - chordwise * ty[k, b, p]
+                    f_rot[k, b, p, 2] = normal * nz[k, b, p] - chordwise * tz[k, b, p]
+    return total / n_az
 
 
 @_njit
@@ -151,8 +158,11 @@ def _skew(lam, vs0, vs2, prm):
 
 @_njit
 def _residual(lam, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr,
-              prm, f_rot):  # fmt: skip
+              prm, f_rot, lamc_fix):  # fmt: skip
+    """Momentum residual (eq. 11) with the mean thrust; lamc_fix: held lambda_c, or NaN (eq. 10)."""
     _, lamc = _skew(lam, vs0, vs2, prm)
+    if lamc_fix == lamc_fix:
+        lamc = lamc_fix
     t = _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm,
                           f_rot, False)  # fmt: skip
     d = lam - vs2
@@ -161,17 +171,17 @@ def _residual(lam, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, thet
 
 @_njit
 def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc,
-                  qdr, prm, f_rot):  # fmt: skip
+                  qdr, prm, f_rot, lamc_fix):  # fmt: skip
     """inflow.solve_momentum for one case; returns (lambda_0, status)."""
     tol_rel = 1e-12
     x = guess
     f = _residual(x, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr,
-                  prm, f_rot)  # fmt: skip
+                  prm, f_rot, lamc_fix)  # fmt: skip
     if not math.isfinite(f):
         return x, 2
     xp = x * (1.0 + 1e-3) + 1e-3
     fp = _residual(xp, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc,
-                   qdr, prm, f_rot)  # fmt: skip
+                   qdr, prm, f_rot, lamc_fix)  # fmt: skip
     if not math.isfinite(fp):
         return xp, 2
     lo, hi = -np.inf, np.inf
@@ -209,7 +219,7 @@ def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny
             new = x + step
         d = new - x
         fn = _residual(new, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny, theta,
-                       coscyc, qdr, prm, f_rot)  # fmt: skip
+                       coscyc, qdr, prm, f_rot, lamc_fix)  # fmt: skip
         if not math.isfinite(fn):
             return new, 2
         tol = tol_rel * (1.0 + abs(new))
@@ -228,19 +238,16 @@ def _solve_inflow(guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny
 
 
 @_njit
-def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs, r_hub, cg, i_f,
-                r_as, fus, r_t):  # fmt: skip
-    """Periodic dx/dt into xdot (41,) at azimuth psi; returns (lambda_0, status)."""
+def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, qd_mb, q, qd, r,
+                a_rest, gq, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, E):  # fmt: skip
+    """Multiblade transform and blade kinematics at azimuth psi into the given arrays."""
+    v = np.empty((4, 9, 3))
     Om = prm[0]
     e = prm[1]
     R = prm[2]
-    rho = prm[3]
     vel = x[0:3]
     w = x[3:6]
     # ---- multiblade -> blades (eq. 9)
-    T = np.empty((4, 4))
-    T1 = np.empty((4, 4))
-    T2 = np.empty((4, 4))
     cpsi = np.empty(4)
     spsi = np.empty(4)
     for b in range(4):
@@ -251,35 +258,18 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
         T[b, 0], T[b, 1], T[b, 2], T[b, 3] = 1.0, c, s, sg
         T1[b, 0], T1[b, 1], T1[b, 2], T1[b, 3] = 0.0, -s, c, 0.0
         T2[b, 0], T2[b, 1], T2[b, 2], T2[b, 3] = 0.0, -c, -s, 0.0
-    q_mb = np.empty((4, 4))
-    qd_mb = np.empty((4, 4))
     for j in range(4):
         for c in range(4):
             q_mb[j, c] = x[9 + 8 * j + 2 * c]
             qd_mb[j, c] = x[10 + 8 * j + 2 * c]
-    q = np.zeros((4, 4))
-    qd = np.zeros((4, 4))
     for b in range(4):
         for j in range(4):
+            q[b, j] = 0.0
+            qd[b, j] = 0.0
             for c in range(4):
                 q[b, j] += T[b, c] * q_mb[j, c]
                 qd[b, j] += T[b, c] * qd_mb[j, c] + Om * T1[b, c] * q_mb[j, c]
     # ---- kinematics (rotor.kinematics)
-    r = np.empty((4, 9, 3))
-    v = np.empty((4, 9, 3))
-    a_rest = np.empty((4, 9, 3))
-    gq = np.empty((4, 9, 3, 4))  # body-axes dr/dq
-    ut0 = np.empty((4, 9))
-    up0 = np.empty((4, 9))
-    tz = np.empty((4, 9))
-    nz = np.empty((4, 9))
-    tx = np.empty((4, 9))
-    ty = np.empty((4, 9))
-    nx = np.empty((4, 9))
-    ny = np.empty((4, 9))
-    theta = np.empty((4, 9))
-    coscyc = np.empty((4, 9))
-    E = np.empty((4, 3, 3))
     D = np.empty((3, 6, 3))
     C = np.empty((3, 4, 3))
     Lp = np.empty((4, 3))
@@ -371,22 +361,18 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
             nx[b, p], ny[b, p], nz[b, p] = n0, n1, n2
             theta[b, p] = u[0] + u[1] * c + u[2] * s + prm[8] * arclen[p] / R
             coscyc[b, p] = c * a_ / R
-    qdr = np.empty(9)
-    for p in range(9):
-        qdr[p] = 0.5 * rho * prm[4] * dr[p]
-    # ---- inflow (eqs. 10-11)
-    vs0 = vel[0] * c_bs[0, 0] + vel[1] * c_bs[1, 0] + vel[2] * c_bs[2, 0]
-    vs1 = vel[0] * c_bs[0, 1] + vel[1] * c_bs[1, 1] + vel[2] * c_bs[2, 1]
-    vs2 = vel[0] * c_bs[0, 2] + vel[1] * c_bs[1, 2] + vel[2] * c_bs[2, 2]
-    rho_a2 = 2.0 * rho * prm[11]
-    f_rot = np.empty((4, 9, 3))
-    lam, status = _solve_inflow(lam_guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty, nx, ny,
-                                theta, coscyc, qdr, prm, f_rot)  # fmt: skip
-    if status != 0:
-        return lam, status
-    _, lamc = _skew(lam, vs0, vs2, prm)
-    _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm, f_rot,
-                      True)  # fmt: skip
+
+
+@_njit
+def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1, T2,
+                   q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot):  # fmt: skip
+    """Mass matrix, right-hand side and solve (model._assemble) at one azimuth into xdot;
+    returns the status."""
+    Om = prm[0]
+    e = prm[1]
+    rho = prm[3]
+    vel = x[0:3]
+    w = x[3:6]
     # ---- mass matrix and right-hand side (model._assemble), by blocks of G
     M = np.zeros((22, 22))
     F = np.zeros(22)
@@ -571,8 +557,8 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
     if not exact:
         acc = _lu_solve(M, F)
         if acc[0] != acc[0]:
-            return lam, 2
-        return lam, _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
+            return 2
+        return _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
     # ---- symmetric positive definite solve (Cholesky, upper triangle filled above)
     for i in range(n):
         for k in range(i):
@@ -583,7 +569,7 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
         for k in range(j):
             sdiag -= Lc[j, k] * Lc[j, k]
         if not sdiag > 0.0:
-            return lam, 2
+            return 2
         ljj = math.sqrt(sdiag)
         Lc[j, j] = ljj
         for i in range(j + 1, n):
@@ -598,7 +584,110 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
             sy -= Lc[i, k] * yv[k]
         yv[i] = sy / Lc[i, i]
     acc = _upper_solve(Lc.T, yv)
-    return lam, _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
+    return _finish(acc, xdot, w, phi, th_, qd_mb, q_mb, T, T1, T2, Om)
+
+
+@_njit
+def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs, r_hub, cg, i_f,
+                r_as, fus, r_t):  # fmt: skip
+    """Periodic dx/dt into xdot (41,) at azimuth psi; returns (lambda_0, status)."""
+    # one azimuth: C-contiguous 2-d work arrays (faster loops than slices of _arrays)
+    T, T1, T2 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    q_mb, qd_mb, q, qd = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    r, a_rest, gq = np.empty((4, 9, 3)), np.empty((4, 9, 3)), np.empty((4, 9, 3, 4))
+    ut0, up0, tz, nz = np.empty((4, 9)), np.empty((4, 9)), np.empty((4, 9)), np.empty((4, 9))
+    tx, ty, nx, ny = np.empty((4, 9)), np.empty((4, 9)), np.empty((4, 9)), np.empty((4, 9))
+    theta, coscyc, E, f_rot = np.empty((4, 9)), np.empty((4, 9)), np.empty((4, 3, 3)), np.empty(
+        (4, 9, 3)
+    )
+    _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, qd_mb, q, qd, r,
+                a_rest, gq, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, E)  # fmt: skip
+    k1 = (1, 4, 9)
+    lam, lamc, status = _inflow(x, lam_guess, False, np.nan, prm, dr, c_bs, ut0.reshape(k1),
+                                up0.reshape(k1), tz.reshape(k1), nz.reshape(k1), tx.reshape(k1),
+                                ty.reshape(k1), nx.reshape(k1), ny.reshape(k1),
+                                theta.reshape(k1), coscyc.reshape(k1),
+                                f_rot.reshape((1, 4, 9, 3)))  # fmt: skip
+    if status != 0:
+        return lam, status
+    st = _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1, T2,
+                        q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot)  # fmt: skip
+    return lam, st
+
+
+@_njit
+def _arrays(n_az):
+    """Work arrays of n_az azimuths (see _kinematics for their meaning)."""
+    return (
+        np.empty((n_az, 4, 4)), np.empty((n_az, 4, 4)), np.empty((n_az, 4, 4)),
+        np.empty((n_az, 4, 4)), np.empty((n_az, 4, 4)), np.empty((n_az, 4, 4)),
+        np.empty((n_az, 4, 4)), np.empty((n_az, 4, 9, 3)), np.empty((n_az, 4, 9, 3)),
+        np.empty((n_az, 4, 9, 3, 4)), np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)),
+        np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)),
+        np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)),
+        np.empty((n_az, 4, 9)), np.empty((n_az, 4, 9)), np.empty((n_az, 4, 3, 3)),
+        np.empty((n_az, 4, 9, 3)),
+    )  # fmt: skip
+
+
+@_njit
+def _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0, tz, nz, tx, ty, nx, ny,
+            theta, coscyc, f_rot):  # fmt: skip
+    """lambda_0 from eq. 11 with the azimuth-mean thrust (or held at lam_guess), lambda_c from
+    eq. 10 (or held at lamc_fix unless NaN), and the strip forces into f_rot; (lam, lamc, status).
+    """
+    vel = x[0:3]
+    rho = prm[3]
+    qdr = np.empty(9)
+    for p in range(9):
+        qdr[p] = 0.5 * rho * prm[4] * dr[p]
+    # ---- inflow (eqs. 10-11)
+    vs0 = vel[0] * c_bs[0, 0] + vel[1] * c_bs[1, 0] + vel[2] * c_bs[2, 0]
+    vs1 = vel[0] * c_bs[0, 1] + vel[1] * c_bs[1, 1] + vel[2] * c_bs[2, 1]
+    vs2 = vel[0] * c_bs[0, 2] + vel[1] * c_bs[1, 2] + vel[2] * c_bs[2, 2]
+    rho_a2 = 2.0 * rho * prm[11]
+    if lam_held:
+        lam = lam_guess
+    else:
+        lam, status = _solve_inflow(lam_guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty,
+                                    nx, ny, theta, coscyc, qdr, prm, f_rot, lamc_fix)  # fmt: skip
+        if status != 0:
+            return lam, np.nan, status
+    _, lamc = _skew(lam, vs0, vs2, prm)
+    if lamc_fix == lamc_fix:
+        lamc = lamc_fix
+    _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm, f_rot,
+                      True)  # fmt: skip
+    return lam, lamc, 0
+
+
+@_njit
+def averaged(x, u, az, lam_guess, lam_held, lamc_fix, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
+             r_hub, cg, i_f, r_as, fus, r_t):  # fmt: skip
+    """Constant-coefficient dx/dt (model.averaged_derivatives) into xdot: the mean over the
+    azimuths az with one lambda_0 from the mean thrust; returns (lambda_0, lambda_c, status)."""
+    n_az = az.shape[0]
+    (T, T1, T2, q_mb, qd_mb, q, qd, r, a_rest, gq, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc,
+     E, f_rot) = _arrays(n_az)  # fmt: skip
+    for k in range(n_az):
+        _kinematics(x, u, az[k], prm, arm, seg, arclen, c_bs, r_hub, T[k], T1[k], T2[k], q_mb[k],
+                    qd_mb[k], q[k], qd[k], r[k], a_rest[k], gq[k], ut0[k], up0[k], tz[k], nz[k],
+                    tx[k], ty[k], nx[k], ny[k], theta[k], coscyc[k], E[k])  # fmt: skip
+    lam, lamc, status = _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0, tz, nz,
+                                tx, ty, nx, ny, theta, coscyc, f_rot)  # fmt: skip
+    if status != 0:
+        return lam, lamc, status
+    one = np.empty(xdot.shape[0])
+    xdot[:] = 0.0
+    for k in range(n_az):
+        st = _accelerations(x, u, lam, one, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T[k],
+                            T1[k], T2[k], q_mb[k], qd_mb[k], q[k], qd[k], r[k], a_rest[k], gq[k],
+                            E[k], f_rot[k])  # fmt: skip
+        if st != 0:
+            return lam, lamc, st
+        for i in range(xdot.shape[0]):
+            xdot[i] += one[i] / n_az
+    return lam, lamc, 0
 
 
 @_njit
@@ -694,6 +783,24 @@ def rk4_substep(x, u, psi, h, lam, out, prm, arm, seg, arclen, dr, dm, c_bs, r_h
 
 
 @_njit
+def rk4_tick(x, u, psi, h, lam, n_sub, out, max_pitch, max_blade, max_speed, prm, arm, seg,
+             arclen, dr, dm, c_bs, r_hub, cg, i_f, r_as, fus, r_t):  # fmt: skip
+    """n_sub RK4 substeps (one tick) from x into out, each checked with domain_ok; returns
+    (lambda, status, substeps done): status OUT_OF_DOMAIN leaves the offending state in out."""
+    xs = x.copy()
+    dpsi = prm[0] * h
+    for i in range(n_sub):
+        lam, st = rk4_substep(xs, u, psi + i * dpsi, h, lam, out, prm, arm, seg, arclen, dr, dm,
+                              c_bs, r_hub, cg, i_f, r_as, fus, r_t)  # fmt: skip
+        if st != 0:
+            return lam, st, i
+        if not domain_ok(out, max_pitch, max_blade, max_speed):
+            return lam, OUT_OF_DOMAIN, i + 1
+        xs[:] = out
+    return lam, 0, n_sub
+
+
+@_njit
 def domain_ok(x, max_pitch, max_blade, max_speed):
     """True if x is finite and inside the bounds of simulate.check_domain (a fast pre-check)."""
     for i in range(x.shape[0]):
@@ -737,3 +844,37 @@ def periodic_derivatives(
     )
     raise_status(st, lam)
     return xdot, lam
+
+
+def averaged_batch(
+    params: HelicopterParams,
+    X: np.ndarray,
+    U: np.ndarray,
+    lambda_fixed: float | None = None,
+    lambdac_fixed: float | None = None,
+) -> np.ndarray:
+    """Compiled constant-coefficient model for many states, (B, 41) -> (B, 41), SI d/dt:
+    model.averaged_batch (same equations and inflow options, 1e-10 agreement); ModelError as
+    model.evaluate."""
+    from .model import azimuths  # local: model imports nothing from here
+
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    U = np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], 4))
+    az = azimuths(params)
+    packed = pack(params)
+    c_bs = packed[6]
+    held = lambda_fixed is not None
+    lamc = np.nan if lambdac_fixed is None else float(lambdac_fixed)
+    out = np.empty_like(X)
+    if held:
+        guess = float(lambda_fixed)
+    else:  # the momentum estimate of the first state, as model.evaluate
+        w_g = params.mass * params.gravity
+        guess = float(inflow_mod.momentum_lambda0(params, X[0, 0:3] @ c_bs, w_g))
+    for i in range(X.shape[0]):
+        x = np.ascontiguousarray(X[i])
+        lam, _, st = averaged(
+            x, np.ascontiguousarray(U[i]), az, guess, held, lamc, out[i], *packed
+        )
+        raise_status(st, lam)
+    return out

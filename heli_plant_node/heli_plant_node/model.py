@@ -301,8 +301,19 @@ def averaged_batch(
     lambda_fixed: float | None = None,
     chunk: int = 16,
     lambdac_fixed: float | None = None,
+    backend: str = "auto",
 ) -> np.ndarray:
-    """Constant-coefficient dx/dt for many states at once, (B, 41) -> (B, 41)."""
+    """Constant-coefficient dx/dt for many states at once, (B, 41) -> (B, 41).
+
+    backend "auto" uses the compiled fast.averaged_batch when numba is installed (the same
+    equations, 1e-15 agreement: tests/model/test_fast.py), "numpy" this module."""
+    if backend not in ("auto", "numpy"):
+        raise ConfigError(f"backend: 'auto' or 'numpy', got {backend!r}")
+    if backend == "auto":
+        from . import fast  # local: fast imports this module
+
+        if fast.AVAILABLE:
+            return fast.averaged_batch(params, X, U, lambda_fixed, lambdac_fixed)
     X = np.atleast_2d(np.asarray(X, dtype=float))
     U = np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], 4))
     az = azimuths(params)

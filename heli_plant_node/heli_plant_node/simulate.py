@@ -107,21 +107,22 @@ class NonlinearPlant:
         h = self._dt / self.substeps
         dpsi = self.params.omega * h
         x, psi = self._x, self._psi
-        if self.backend == "numba":
-            packed = fast.pack(self.params)
-            u = np.ascontiguousarray(u)
+        if self.backend == "numba":  # the whole tick in one compiled call
+            out = np.empty(N_STATES)
             vmax = self.params.omega * self.params.radius
-            for _ in range(self.substeps):
-                out = np.empty(N_STATES)
-                lam, status = fast.rk4_substep(x, u, psi, h, self._lam, out, *packed)
-                if status:
-                    fast.raise_status(status, lam)
-                self.evaluations += 4
-                self._lam, x = lam, out
-                psi += dpsi
-                if not fast.domain_ok(x, MAX_PITCH_ATTITUDE, MAX_BLADE_ANGLE, vmax):
-                    check_domain(self.params, x)  # raises with the reason
-            self._x, self._psi = x, psi
+            lam, status, done = fast.rk4_tick(
+                np.ascontiguousarray(x), np.ascontiguousarray(u), psi, h, self._lam,
+                self.substeps, out, MAX_PITCH_ATTITUDE, MAX_BLADE_ANGLE, vmax,
+                *fast.pack(self.params),
+            )  # fmt: skip
+            self.evaluations += 4 * done
+            if status == fast.OUT_OF_DOMAIN:
+                check_domain(self.params, out)  # raises with the reason
+                raise ModelError("the state left the model's domain")  # same checks: unreachable
+            if status:
+                fast.raise_status(status, lam)
+            self._lam = lam
+            self._x, self._psi = out, psi + self.substeps * dpsi
             return
         for _ in range(self.substeps):
             k1 = self._f(x, u, psi)

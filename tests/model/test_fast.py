@@ -101,3 +101,25 @@ def test_agreement_without_outboard_segment_loads():
     exact = load_helicopter("paper", segment_outboard_loads=1.0)
     ev1 = model.evaluate(exact, x, u, np.array([psi]), average=False, lambda_guess=5.0)
     assert np.abs(ev1.xdot[0] - ev.xdot[0]).max() > 1.0  # the two formulations differ
+
+
+@pytest.mark.parametrize("config", ["paper", "padfield"])
+@pytest.mark.parametrize("condition", ["hover", "level:80kt"])
+def test_averaged_model_agrees(config, condition):
+    """fast.averaged_batch (used by trim and linearisation) against the numpy averaged model,
+    with the inflow solved, lambda_0 held and lambda_0 and lambda_c held."""
+    p = load_helicopter(config)
+    r = trim.trim(p, condition)
+    rng = np.random.default_rng(3)
+    X = r.x_trim + rng.normal(size=(6, 41)) * _SCALE
+    U = r.u_trim + rng.normal(size=(6, 4)) * 0.03
+    lam, lamc = r.inflow["lambda0"], r.inflow["lambdac"]
+    for kw in ({}, {"lambda_fixed": lam}, {"lambda_fixed": lam, "lambdac_fixed": lamc}):
+        ref = model.averaged_batch(p, X, U, backend="numpy", **kw)
+        got = fast.averaged_batch(p, X, U, **kw)
+        np.testing.assert_allclose(got, ref, rtol=1e-10, atol=1e-13 * np.abs(ref).max())
+        assert np.abs(ref).max() > 1.0
+    assert np.abs(
+        model.averaged_batch(p, X, U, backend="numpy")
+        - model.averaged_batch(p, X, U, backend="numpy", lambda_fixed=lam)
+    ).max() > 1e-3  # holding the inflow changes the result: the options are really applied

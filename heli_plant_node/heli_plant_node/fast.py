@@ -275,6 +275,9 @@ def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, 
     Lp = np.empty((4, 3))
     P = np.empty((3, 3))
     J = np.empty((3, 4))
+    rr = np.empty(3)  # per-point temporaries, allocated once
+    rd = np.empty(3)
+    r2 = np.empty(3)
     for b in range(4):
         c, s = cpsi[b], spsi[b]
         # E = C_BS @ Es, Es columns e_r = (-c, s, 0), e_t = (s, c, 0), e_u = (0, 0, -1)
@@ -326,9 +329,6 @@ def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, 
             P[2, 0] = Lp[2, 0] - 2.0 * Om * bdd - Om * Om * a_
             P[2, 1] = Lp[2, 1] + 2.0 * Om * ad - Om * Om * b_
             P[2, 2] = Lp[2, 2]
-            rr = np.empty(3)
-            rd = np.empty(3)
-            r2 = np.empty(3)
             for i in range(3):
                 ei0, ei1, ei2 = E[b, i, 0], E[b, i, 1], E[b, i, 2]
                 rr[i] = r_hub[i] + ei0 * P[0, 0] + ei1 * P[0, 1] + ei2 * P[0, 2]
@@ -378,6 +378,7 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
     F = np.zeros(22)
     exact = prm[33] == 1.0
     rh = np.empty((4, 3))
+    fa = np.empty(3)
     for b in range(4):
         for i in range(3):
             rh[b, i] = r_hub[i] + e * E[b, i, 0]
@@ -386,7 +387,6 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
         for p in range(9):
             mp_ = dm[p]
             r0, r1, r2_ = r[b, p, 0], r[b, p, 1], r[b, p, 2]
-            fa = np.empty(3)
             for i in range(3):
                 fa[i] = (
                     E[b, i, 0] * f_rot[b, p, 0]

@@ -18,22 +18,22 @@ parameters:
   chord: {value: 0.5401, unit: m, source: "model_data.md, grade A-"}
   lift_slope: {value: 5.73, unit: 1/rad, source: "model_data.md, grade A-"}
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
-  hinge_offset: {value: 0.0, unit: "m", source: "calibrated (at its bound 0, a centre-spring blade as in Padfield): tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
+  hinge_offset: {value: 0.0, unit: "m", source: "calibrated (at its bound 0, a centre-spring blade as in Padfield): tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.333909, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
-  segment_fraction_2: {value: 0.33167, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
+  segment_fraction_1: {value: 0.333696, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  segment_fraction_2: {value: 0.332062, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 448747.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.20"}
-  lag_damper: {value: 1453.08, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
-  bend_spring_1: {value: 188288.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
-  bend_spring_2: {value: 162483.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.20"}
-  bend_damper_1: {value: 687.144, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.067"}
+  lag_spring: {value: 457145.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
+  lag_damper: {value: 1618.11, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  bend_spring_1: {value: 188101.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  bend_spring_2: {value: 162061.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
+  bend_damper_1: {value: 687.454, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
   bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
   segment_outboard_loads: {value: 0.0, unit: "-", source: "paper formulation, inferred: each segment row holds the moments of its own strips about its inner joint only; reproduces the readable 40 kt appendix A_p rows (config/paper/appendix_A_rows.yaml), which the exact equations (1) cannot (rotor.test_mask, tools/calibrate_model.py stage 1)"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
   drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
-  hub_x: {value: 0.083921, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.20"}
+  hub_x: {value: 0.0822035, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
   shaft_tilt: {value: 0.0, unit: rad, source: "model_data.md note 5: the paper's trims imply none"}
   wake_skew_gain: {value: 2.0488648, unit: "-", source: "paper eq. 10 as printed: 15 pi / 23"}
   wake_skew_w_sign: {value: 1.0, unit: "-", source: "paper eq. 10: chi = atan(u / (w + lambda_0))"}
@@ -41,11 +41,11 @@ parameters:
   fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.0712854, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.20"}
+  fuselage_cd_friction: {value: 0.0723792, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
   fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
   fuselage_lift_factor: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
-  tail_thrust_gain: {value: 37468.7, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.20"}
+  tail_thrust_gain: {value: 37538.8, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}

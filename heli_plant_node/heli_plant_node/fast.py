@@ -384,6 +384,11 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
             rh[b, i] = r_hub[i] + e * E[b, i, 0]
     for b in range(4):
         o = 6 + 4 * b
+        # the hinge axis with no freedom, n = E [cos beta, 0, sin beta] (model._assemble)
+        cb1, sb1 = math.cos(q[b, 0]), math.sin(q[b, 0])
+        n0_ = E[b, 0, 0] * cb1 + E[b, 0, 2] * sb1
+        n1_ = E[b, 1, 0] * cb1 + E[b, 1, 2] * sb1
+        n2_ = E[b, 2, 0] * cb1 + E[b, 2, 2] * sb1
         for p in range(9):
             mp_ = dm[p]
             r0, r1, r2_ = r[b, p, 0], r[b, p, 1], r[b, p, 2]
@@ -418,6 +423,18 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
             for i in range(3):
                 for k in range(3):
                     M[3 + i, 3 + k] += mp_ * ((rn if i == k else 0.0) - rv[i] * hv[k])
+            if not exact:
+                # pitch-bearing moment: T_P = [h x] + n c^T with c = n x (r_P - h)
+                cc0, cc1, cc2 = _cross(n0_, n1_, n2_, r0 - h0, r1 - h1, r2_ - h2)
+                nv = (n0_, n1_, n2_)
+                cv_ = (cc0, cc1, cc2)
+                rc = _cross(r0, r1, r2_, cc0, cc1, cc2)
+                cf = cc0 * f0 + cc1 * f1 + cc2 * f2
+                for i in range(3):
+                    F[3 + i] += nv[i] * cf
+                    for k in range(3):
+                        M[3 + i, k] += mp_ * nv[i] * cv_[k]
+                        M[3 + i, 3 + k] += mp_ * nv[i] * rc[k]
             for d in range(4):
                 g0, g1, g2 = gq[b, p, 0, d], gq[b, p, 1, d], gq[b, p, 2, d]
                 M[0, o + d] += mp_ * g0
@@ -428,6 +445,10 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
                 M[4, o + d] += mp_ * c1
                 M[5, o + d] += mp_ * c2
                 if not exact:
+                    cg_ = cc0 * g0 + cc1 * g1 + cc2 * g2
+                    M[3, o + d] += mp_ * n0_ * cg_
+                    M[4, o + d] += mp_ * n1_ * cg_
+                    M[5, o + d] += mp_ * n2_ * cg_
                     c0, c1, c2 = _cross(r0, r1, r2_, g0, g1, g2)
                 # rotor.test_mask: without outboard loads a segment row keeps its own strips
                 if not exact and d != 1 and seg[p] != (0 if d == 0 else d - 1):
@@ -455,11 +476,13 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
         F[o + 1] += -prm[13] * q[b, 1] - prm[14] * qd[b, 1]
         F[o + 2] += -mm1 + mm2
         F[o + 3] += -mm2
-        if not exact:  # hinge reactions on the hub: flap about -e_t, lag about -e_u
+        if not exact:  # hinge reactions: flap about -e_t, lag about -a = -E [-sin b, 0, cos b]
             m_fl = prm[12] * q[b, 0]
             m_lg = prm[13] * q[b, 1] + prm[14] * qd[b, 1]
+            cb1, sb1 = math.cos(q[b, 0]), math.sin(q[b, 0])
             for i in range(3):
-                F[3 + i] -= E[b, i, 1] * m_fl + E[b, i, 2] * m_lg
+                a_i = -E[b, i, 0] * sb1 + E[b, i, 2] * cb1
+                F[3 + i] -= E[b, i, 1] * m_fl + a_i * m_lg
     # fuselage rigid body at c: Gc = [I, -[c x]]
     m_f = prm[19]
     c0, c1, c2 = cg[0], cg[1], cg[2]

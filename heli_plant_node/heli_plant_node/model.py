@@ -15,9 +15,12 @@ Omega); premultiplying the blade rows by T^T instead would give the same solutio
 
 The paper's formulation (params.segment_outboard_loads = 0, the `paper` configuration) replaces
 the test vectors G_P^T by H_P^T: a segment row keeps its own strips only (rotor.test_mask), and
-the airframe moment rows take the blade loads about the hinge, r_hinge x (F_aero,P - dm a_P), plus
-the hinge reactions on the hub (flap spring K_beta beta about -e_t, lag spring and damper about
--e_u): a free-body split into hub and blades.  M = sum_P dm H_P^T G_P is then not symmetric.
+the airframe moment rows take the blade loads at the hinge, r_hinge x (F_aero,P - dm a_P), plus
+the hinge reactions on the hub (flap spring K_beta beta about the flap axis -e_t, lag spring and
+damper about the lag axis, the flapped normal) and the moment about the third hinge axis, which
+the pitch bearing carries: a free-body split into hub and blades.  M = sum_P dm H_P^T G_P is
+then not symmetric.  With the exact segment equations the two airframe forms are the same
+dynamics (tests/model/test_subsystems.py checks it).
 
 The inflow (eqs. 10-11) is eliminated by an inner bracketed solve on lambda_0 at each evaluation
 (inflow.solve_momentum: always converges; branch and validity limits documented there).
@@ -119,6 +122,7 @@ def evaluate(
     lambda_guess: float | None = None,
     lambda_fixed: float | np.ndarray | None = None,
     lambdac_fixed: float | None = None,
+    hub_free_body: bool | None = None,
 ) -> Evaluation:
     """The model at azimuths psi (K,); average=True gives the constant-coefficient model.
 
@@ -126,6 +130,9 @@ def evaluate(
     evaluated together (used by trim and linearisation); xdot is then (B, 41) averaged or
     (B, K, 41) periodic.  lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen
     inflow" study only); lambdac_fixed: hold lambda_c (m/s) too instead of eq. 10.
+    hub_free_body: None follows the parameters (the free-body airframe rows go with the paper's
+    segment equations); True/False forces them (a consistency check: with the exact segment
+    equations both forms are the same dynamics).
     """
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
@@ -179,7 +186,7 @@ def evaluate(
     _, (aero, chi, lamc, thrust) = residual(lam, full=True)
     lam_n = np.repeat(lam, K) if average else lam
     xdot, rotor_force, rotor_moment = _assemble(
-        params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n
+        params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, hub_free_body
     )
     if average:
         xdot = xdot.reshape(B, K, N_STATES).mean(axis=1)
@@ -194,7 +201,7 @@ def evaluate(
 
 
 def _assemble(
-    params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n
+    params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, hub_free_body=None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mass matrix, right-hand side and solve for the N cases (module docstring)."""
     mp = mass_properties(params)
@@ -217,18 +224,24 @@ def _assemble(
     f_pt = f_aero - dm * kin.a_rest
     Gf = G.reshape(N, -1, N_Z)
     Gs = Gf * geo.sqrt_dm_rows[None, :, None]
-    hub_free_body = not geo.test_mask.all()
+    if hub_free_body is None:
+        hub_free_body = not geo.test_mask.all()
+    b1, zeta = q[..., 0], q[..., 1]  # root segment flap and lag angles (N, 4)
     if not hub_free_body:
         Ht, Hs = Gf, Gs  # test vectors = virtual displacements (rotor.test_mask)
     else:
         H = G.copy()
         for b in range(N_BLADES):
             H[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] *= geo.test_mask[None, :, None, :]
-        # airframe moment rows: the blade loads act at the hinge (rotor.hub_loads docstring)
-        rh = kin.r_hinge[:, :, None, :]
-        H[..., 0, 4], H[..., 0, 5] = rh[..., 2], -rh[..., 1]
-        H[..., 1, 3], H[..., 1, 5] = -rh[..., 2], rh[..., 0]
-        H[..., 2, 3], H[..., 2, 4] = rh[..., 1], -rh[..., 0]
+        # airframe moment rows: the loads of point P reach the hub at the hinge h, plus their
+        # moment about the one hinge axis with no freedom, n = E [cos beta, 0, sin beta] (normal
+        # to the flap axis -e_t and the lag axis -a below; carried by the pitch bearing):
+        # T_P = [h x] + n n^T [(r_P - h) x], and H_P[:, 3:6] = T_P^T
+        n_rot = np.stack([np.cos(b1), np.zeros_like(b1), np.sin(b1)], -1)
+        n_ax = np.einsum("kbij,kbj->kbi", kin.E, n_rot)
+        rel = kin.r - kin.r_hinge[:, :, None, :]
+        feather = skew(rel) @ (n_ax[..., :, None] * n_ax[..., None, :])[:, :, None]
+        H[..., 3:6] = -skew(kin.r_hinge)[:, :, None] - feather
         Ht = H.reshape(N, -1, N_Z)
         Hs = Ht * geo.sqrt_dm_rows[None, :, None]
     M = np.swapaxes(Hs, 1, 2) @ Gs  # sum_P dm H_P^T G_P
@@ -245,11 +258,16 @@ def _assemble(
         [-k_b * q[..., 0] + m1, -k_z * q[..., 1] - c_z * qd[..., 1], -m1 + m2, -m2], -1
     )
     F[:, 6:] += q_spring.reshape(N, -1)
-    if hub_free_body:  # hinge reactions on the hub: flap about -e_t, lag about -e_u
-        m_flap = k_b * q[..., 0]
-        m_lag = k_z * q[..., 1] + c_z * qd[..., 1]
+    if hub_free_body:
+        # hinge reactions on the hub: flap spring about the flap axis -e_t, lag spring and damper
+        # about the lag axis, the flapped normal a = E [-sin beta, 0, cos beta] (rotor.py: the
+        # direction d(beta, zeta) is a flap about -e_t followed by a lag about -a)
+        m_flap = k_b * b1
+        m_lag = k_z * zeta + c_z * qd[..., 1]
+        a_rot = np.stack([-np.sin(b1), np.zeros_like(b1), np.cos(b1)], -1)
+        a_lag = np.einsum("kbij,kbj->kbi", kin.E, a_rot)
         F[:, 3:6] -= np.einsum("kbi,kb->ki", kin.E[..., 1], m_flap)
-        F[:, 3:6] -= np.einsum("kbi,kb->ki", kin.E[..., 2], m_lag)
+        F[:, 3:6] -= np.einsum("kbi,kb->ki", a_lag, m_lag)
 
     # fuselage rigid body at c, gravity, fuselage aero, tail
     c = mp.fuselage_cg

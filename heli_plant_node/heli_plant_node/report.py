@@ -12,7 +12,8 @@ CONTRADICTIONS = (
     " (config/paper/appendix_A_rows.yaml) are reproduced only if each blade segment's equation"
     " holds the moments of its own strips about its inner joint (no shear from the outboard"
     " segments) and the airframe takes the blade loads at the hinge plus the hinge-spring"
-    " reactions (rotor.test_mask, model.py); with three equal segments and no hinge offset this"
+    " reactions and the pitch-bearing moment (rotor.test_mask, model.py); with three equal"
+    " segments and no hinge offset this"
     " gives the printed root-flap and bending stiffness, damping and control entries within a few"
     " per cent, the exact (Lagrange) equations leave them 20-40 % off.  This is not the exact"
     " dynamics of a segmented blade: `padfield` keeps the exact equations.",
@@ -31,8 +32,10 @@ CONTRADICTIONS = (
     " velocity U_P (the in-plane force dL U_P / U_T of eq. 7), as the paper's own trims say the"
     " inflow does (lambda_0 11.3 m/s in hover, 3.3 m/s at 80 kt).",
     "Table 1: the paper's 'our model' column is reproduced only in part (tables above): with the"
-    " inflow frozen the hover 1st mode and the heave mode match; the 80 kt modes are all stable"
-    " as in Table 1 but not within 15 % / 0.05.  The paper's yaw-rate entries of the blade rows"
+    " inflow frozen the hover 1st mode matches and the heave subsidence is within 2 % (ours a"
+    " pair of damping ratio 0.9997, so the strict match counts it out); the 80 kt oscillations are"
+    " stable as in Table 1 (the spiral mode is near neutral, +0.004 1/s) but not within"
+    " 15 % / 0.05.  The paper's yaw-rate entries of the blade rows"
     " are ~1e-4 (ours up to 0.2): its blade kinematics seem to leave out the fuselage yaw rate.",
     "Hover chi, lambda_c: the paper's 'hover' speed is not printed; 0.534 kt is inferred from"
     " its chi = 0.0237 (model_data.md note 3).",

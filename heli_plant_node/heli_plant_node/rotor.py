@@ -120,10 +120,11 @@ def test_mask(seg: np.ndarray, outboard_loads: bool) -> np.ndarray:
     root-flap and bending rows (stiffness, damping, w and control columns) within a few per cent,
     which the exact equations cannot (tools/calibrate_model.py, stage 1).  The lag row is the whole
     blade in both.  The airframe rows then follow the same free-body view (model._assemble): the
-    blade loads act on the hub at the hinge, plus the flap and lag hinge reactions; this is what
-    the paper's 40 kt q row shows (pitch moment per unit beta_c -0.005, ours -0.003, where the
-    whole-system balance with these blade rows gives +0.085).  With the exact equations the
-    whole-system balance is used, which is the same thing.
+    blade loads act on the hub at the hinge, plus the flap and lag hinge reactions and the
+    pitch-bearing moment; this is what the paper's 40 kt q row shows (pitch moment per unit
+    beta_c -0.005, ours -0.0036, where the whole-system balance with these blade rows gives
+    +0.085).  With the exact equations the whole-system balance is used; the two forms then agree
+    (tests/model/test_subsystems.py).
     """
     mask = np.ones((9, N_DOF))
     if not outboard_loads:

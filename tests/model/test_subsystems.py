@@ -206,3 +206,25 @@ def test_free_aircraft_in_vacuum_conserves_linear_momentum(params):
     p1 = _momentum_earth(vac, plant.state, plant.azimuth)
     assert np.abs(plant.deviation[3:6]).max() > 0.01  # the aircraft really tumbles
     np.testing.assert_allclose(p1, p0, atol=1e-6 * np.linalg.norm(p0) + 1e-6)
+
+
+@pytest.mark.parametrize("config", ["paper", "padfield"])
+def test_hub_free_body_equals_the_whole_system_balance_for_exact_blades(config):
+    """The airframe rows of the paper's formulation (model._assemble: blade loads at the hinge,
+    flap and lag hinge reactions, pitch-bearing moment) checked against the whole-system balance:
+    with the exact segment equations both are the same dynamics (the free-body split is exact
+    up to the lag axis of the outer segments, a second-order difference).  A wrong reaction sign
+    or axis gives 0.03-0.7 rad/s^2 at trim; this gives < 1e-4."""
+    p = load_helicopter(config, segment_outboard_loads=1.0)
+    rng = np.random.default_rng(4)
+    for cond in ("hover", "level:80kt"):
+        r = trim.trim(p, cond)
+        az = model.azimuths(p)
+        whole = model.evaluate(p, r.x_trim, r.u_trim, az, True, hub_free_body=False).xdot
+        free = model.evaluate(p, r.x_trim, r.u_trim, az, True, hub_free_body=True).xdot
+        assert np.abs(free[3:6] - whole[3:6]).max() < 1e-4  # trimmed: both ~0
+        x = r.x_trim + rng.normal(size=41) * 0.01
+        w = model.evaluate(p, x, r.u_trim, np.array([0.4]), False, hub_free_body=False).xdot[0]
+        f = model.evaluate(p, x, r.u_trim, np.array([0.4]), False, hub_free_body=True).xdot[0]
+        assert np.abs(w).max() > 1.0
+        np.testing.assert_allclose(f, w, atol=1e-5 * np.abs(w).max())

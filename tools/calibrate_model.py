@@ -14,7 +14,7 @@ bending spring and damper, lag damper) is fitted to the cyclic columns of the ho
 and to the readable 40 kt appendix A_p rotor rows (config/paper/appendix_A_rows.yaml), with the
 inflow frozen as the paper's matrices imply.  Result for `paper` (segment_outboard_loads = 0, the
 paper's segment equations, rotor.test_mask): segments of 0.334 / 0.332 / 0.334, no hinge offset,
-bend_spring_1 1.88e5 N m/rad, bend_damper_1 687 N m s/rad, lag_damper 1453 N m s/rad; 42 of
+bend_spring_1 1.88e5 N m/rad, bend_damper_1 687 N m s/rad, lag_damper 1618 N m s/rad; 42 of
 the 53 scaled residuals within 0.05.  The same fit with the exact segment equations leaves the
 root-flap stiffness and damping 20-25 % off (cost 0.11 against 0.0001 in a 3-segment hand model).
 
@@ -185,7 +185,8 @@ def fit_blade(base) -> tuple[dict, np.ndarray]:
     entry of the rotor rows (paper_data.appendix_a_rows), both with the inflow frozen as the
     paper's matrices imply.  These depend on the blade's mass, stiffness and aerodynamic
     distribution only.  Result for `paper` (segment_outboard_loads = 0): thirds, no hinge offset,
-    1.88e5 N m/rad and 690 N m s/rad reproduce all of them within a few per cent; with the exact
+    1.88e5 N m/rad and 687 N m s/rad bring 42 of the 53 scaled residuals within 0.05; the others
+    are small forward-speed couplings (u, v and coning columns, up to 0.19).  With the exact
     segment equations (= 1) the same fit leaves the root-flap stiffness and damping 20-25 % off.
     """
     from heli_plant_node.linearize import linearize

@@ -186,7 +186,8 @@ def fit_blade(base) -> tuple[dict, np.ndarray]:
     paper's matrices imply.  These depend on the blade's mass, stiffness and aerodynamic
     distribution only.  Result for `paper` (segment_outboard_loads = 0): thirds, no hinge offset,
     1.88e5 N m/rad and 687 N m s/rad bring 42 of the 53 scaled residuals within 0.05; the others
-    are small forward-speed couplings (u, v and coning columns, up to 0.19).  With the exact
+    are the hover lag B_p (+0.06), forward-speed couplings of the u and v columns (-0.16 to
+    -0.19), p and q columns (0.08-0.10) and zeta_s_dot / beta_c (-0.17).  With the exact
     segment equations (= 1) the same fit leaves the root-flap stiffness and damping 20-25 % off.
     """
     from heli_plant_node.linearize import linearize

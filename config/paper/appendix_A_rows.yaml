@@ -7,8 +7,9 @@
 #   - the gravity term -g/(Omega^2 R) = -1.79e-3 on theta_A (u rows) and U_0 = 0.102 on q (the
 #     40 kt w row; 0.00108 in the hover w row);
 #   - the centrifugal 1 on the cyclic diagonal (-6.79 = -7.79 + 1).
-# The rotor rows follow the w row with U_0 = 0.102, so they are the 40 kt matrix.  Only entries
-# with |a| >= 0.01 that are structurally unambiguous are listed.  "line": line of the paper's text
+# The rotor rows follow the w row with U_0 = 0.102, so they are the 40 kt matrix.  Listed: in the
+# rotor rows the structurally unambiguous entries with |a| >= 0.05, in the airframe rows (u, w, q)
+# their largest entries.  "line": line of the paper's text
 # (shared/paper/constrained_predictive_control_of_helicopters.md) the row was read from.
 level_40kt:
   beta_0_dot:  {line: 345, beta_0: -7.79, beta_0_dot: -0.931, w: 1.56}

@@ -882,22 +882,30 @@ def averaged_batch(
     from .model import azimuths  # local: model imports nothing from here
 
     X = np.atleast_2d(np.asarray(X, dtype=float))
-    U = np.broadcast_to(np.asarray(U, dtype=float), (X.shape[0], 4))
+    U = np.atleast_2d(np.asarray(U, dtype=float))
+    if X.ndim != 2 or X.shape[1] != 41:
+        raise ModelError(f"averaged_batch: X must be (B, 41) states, got shape {X.shape}")
+    if U.shape[-1] != 4 or U.shape[0] not in (1, X.shape[0]):
+        raise ModelError(f"averaged_batch: U must be (4,) or (B, 4) inputs, got {U.shape}")
+    U = np.broadcast_to(U, (X.shape[0], 4))
     az = azimuths(params)
     packed = pack(params)
     c_bs = packed[6]
     held = lambda_fixed is not None
+    if lambdac_fixed is not None and not np.isfinite(lambdac_fixed):
+        raise ModelError(f"lambdac_fixed: a finite lambda_c in m/s or None, got {lambdac_fixed}")
     lamc = np.nan if lambdac_fixed is None else float(lambdac_fixed)
     out = np.empty_like(X)
     if held:
-        guess = float(lambda_fixed)
+        guesses = np.broadcast_to(np.asarray(lambda_fixed, dtype=float), (X.shape[0],))
     else:  # the momentum estimate of the first state, as model.evaluate
         w_g = params.mass * params.gravity
-        guess = float(inflow_mod.momentum_lambda0(params, X[0, 0:3] @ c_bs, w_g))
+        g0 = float(inflow_mod.momentum_lambda0(params, X[0, 0:3] @ c_bs, w_g))
+        guesses = np.full(X.shape[0], g0)
     for i in range(X.shape[0]):
         x = np.ascontiguousarray(X[i])
         lam, _, st = averaged(
-            x, np.ascontiguousarray(U[i]), az, guess, held, lamc, out[i], *packed
+            x, np.ascontiguousarray(U[i]), az, float(guesses[i]), held, lamc, out[i], *packed
         )
         raise_status(st, lam)
     return out

@@ -20,7 +20,8 @@ the hinge reactions on the hub (flap spring K_beta beta about the flap axis -e_t
 damper about the lag axis, the flapped normal) and the moment about the third hinge axis, which
 the pitch bearing carries: a free-body split into hub and blades.  M = sum_P dm H_P^T G_P is
 then not symmetric.  With the exact segment equations the two airframe forms are the same
-dynamics (tests/model/test_subsystems.py checks it).
+dynamics up to second order (the outer segments lag about their own flapped normals, not the
+root's; tests/model/test_subsystems.py checks it).
 
 The inflow (eqs. 10-11) is eliminated by an inner bracketed solve on lambda_0 at each evaluation
 (inflow.solve_momentum: always converges; branch and validity limits documented there).
@@ -42,7 +43,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import inflow as inflow_mod
-from .errors import ConfigError
+from .errors import ConfigError, ModelError
 from .fuselage import fuselage_loads
 from .params import HelicopterParams
 from .rigid_body import cross, euler_rates, gravity_body, skew
@@ -131,9 +132,12 @@ def evaluate(
     (B, K, 41) periodic.  lambda_fixed: hold lambda_0 (m/s) instead of solving eq. 11 (a "frozen
     inflow" study only); lambdac_fixed: hold lambda_c (m/s) too instead of eq. 10.
     hub_free_body: None follows the parameters (the free-body airframe rows go with the paper's
-    segment equations); True/False forces them (a consistency check: with the exact segment
-    equations both forms are the same dynamics).
+    segment equations); True/False forces the airframe rows only, the blade rows stay as the
+    parameters say (a consistency check: with the exact segment equations both forms are the
+    same dynamics up to second order).
     """
+    if hub_free_body not in (None, True, False):
+        raise ModelError(f"hub_free_body: None, True or False, got {hub_free_body!r}")
     x = np.asarray(x, dtype=float)
     u = np.asarray(u, dtype=float)
     single = x.ndim == 1
@@ -224,15 +228,17 @@ def _assemble(
     f_pt = f_aero - dm * kin.a_rest
     Gf = G.reshape(N, -1, N_Z)
     Gs = Gf * geo.sqrt_dm_rows[None, :, None]
+    masked = not geo.test_mask.all()
     if hub_free_body is None:
-        hub_free_body = not geo.test_mask.all()
+        hub_free_body = masked
     b1, zeta = q[..., 0], q[..., 1]  # root segment flap and lag angles (N, 4)
-    if not hub_free_body:
+    if not (masked or hub_free_body):
         Ht, Hs = Gf, Gs  # test vectors = virtual displacements (rotor.test_mask)
     else:
         H = G.copy()
         for b in range(N_BLADES):
             H[:, b, :, :, 6 + N_DOF * b : 6 + N_DOF * (b + 1)] *= geo.test_mask[None, :, None, :]
+    if hub_free_body:
         # airframe moment rows: the loads of point P reach the hub at the hinge h, plus their
         # moment about the one hinge axis with no freedom, n = E [cos beta, 0, sin beta] (normal
         # to the flap axis -e_t and the lag axis -a below; carried by the pitch bearing):
@@ -242,6 +248,7 @@ def _assemble(
         rel = kin.r - kin.r_hinge[:, :, None, :]
         feather = skew(rel) @ (n_ax[..., :, None] * n_ax[..., None, :])[:, :, None]
         H[..., 3:6] = -skew(kin.r_hinge)[:, :, None] - feather
+    if masked or hub_free_body:
         Ht = H.reshape(N, -1, N_Z)
         Hs = Ht * geo.sqrt_dm_rows[None, :, None]
     M = np.swapaxes(Hs, 1, 2) @ Gs  # sum_P dm H_P^T G_P
@@ -324,12 +331,15 @@ def averaged_batch(
     """Constant-coefficient dx/dt for many states at once, (B, 41) -> (B, 41).
 
     backend "auto" uses the compiled fast.averaged_batch when numba is installed (the same
-    equations, 1e-15 agreement: tests/model/test_fast.py), "numpy" this module."""
-    if backend not in ("auto", "numpy"):
-        raise ConfigError(f"backend: 'auto' or 'numpy', got {backend!r}")
-    if backend == "auto":
+    equations, 1e-15 agreement: tests/model/test_fast.py), "numba" requires it, "numpy" uses
+    this module (the reference)."""
+    if backend not in ("auto", "numba", "numpy"):
+        raise ModelError(f"backend: 'auto', 'numba' or 'numpy', got {backend!r}")
+    if backend != "numpy":
         from . import fast  # local: fast imports this module
 
+        if backend == "numba" and not fast.AVAILABLE:
+            raise ModelError("backend 'numba': numba is not installed (pip install numba)")
         if fast.AVAILABLE:
             return fast.averaged_batch(params, X, U, lambda_fixed, lambdac_fixed)
     X = np.atleast_2d(np.asarray(X, dtype=float))

@@ -48,7 +48,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "bend_spring_2": ("pos", "N m/rad"),
     "bend_damper_1": ("nonneg", "N m s/rad"),
     "bend_damper_2": ("nonneg", "N m s/rad"),
-    "segment_outboard_loads": ("nonneg", "-"),
+    "segment_outboard_loads": ("any", "-"),  # 0 or 1, checked in __post_init__
     "profile_drag": ("nonneg", "-"),
     "drag_rise": ("nonneg", "1/rad^2"),
     "hub_height": ("pos", "m"),

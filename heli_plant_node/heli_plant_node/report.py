@@ -14,8 +14,9 @@ CONTRADICTIONS = (
     " segments) and the airframe takes the blade loads at the hinge plus the hinge-spring"
     " reactions and the pitch-bearing moment (rotor.test_mask, model.py); with three equal"
     " segments and no hinge offset this"
-    " gives the printed root-flap and bending stiffness, damping and control entries within a few"
-    " per cent, the exact (Lagrange) equations leave them 20-40 % off.  This is not the exact"
+    " gives the printed root-flap and bending stiffness, damping and control entries within 10 %;"
+    " the exact (Lagrange) equations leave the root-flap stiffness and damping 20-25 % off even"
+    " after refitting the segments and springs.  This is not the exact"
     " dynamics of a segmented blade: `padfield` keeps the exact equations.",
     "Hover phi_A and beta_s (eq. 25: -0.0057, 0.0021): they balance a tail-rotor side force of"
     " only ~0.4 kN, while the printed yaw balance (theta_T = 0.0952, ~30 kN m rotor torque at a"
@@ -25,8 +26,9 @@ CONTRADICTIONS = (
     " tilt although the fuselage has drag; our trim tilts the disc ~0.02 rad forward, with less"
     " collective (0.22, Padfield's Puma ~0.2) than the printed 0.249.",
     "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
-    " 0.39), the hover heave mode and the w and u columns of the A_p rotor rows are only"
-    " reproduced with the inflow (lambda_0 and lambda_c) held at trim; our default eliminates the"
+    " 0.39), the hover heave mode and the w columns of the A_p rotor rows are only reproduced"
+    " with the inflow (lambda_0 and lambda_c) held at trim (the u columns are 15-20 % off either"
+    " way); our default eliminates the"
     " inflow (eq. 11), so A and B are reported both ways.",
     "40 kt lag rows of B_p stay at the hover value (0.091-0.096); ours halve with the inflow"
     " velocity U_P (the in-plane force dL U_P / U_T of eq. 7), as the paper's own trims say the"

@@ -119,7 +119,24 @@ def test_averaged_model_agrees(config, condition):
         got = fast.averaged_batch(p, X, U, **kw)
         np.testing.assert_allclose(got, ref, rtol=1e-10, atol=1e-13 * np.abs(ref).max())
         assert np.abs(ref).max() > 1.0
-    assert np.abs(
-        model.averaged_batch(p, X, U, backend="numpy")
-        - model.averaged_batch(p, X, U, backend="numpy", lambda_fixed=lam)
-    ).max() > 1e-3  # holding the inflow changes the result: the options are really applied
+    # holding the inflow changes the result: each option is really applied
+    free = model.averaged_batch(p, X, U, backend="numpy")
+    held0 = model.averaged_batch(p, X, U, backend="numpy", lambda_fixed=lam)
+    held = model.averaged_batch(p, X, U, backend="numpy", lambda_fixed=lam, lambdac_fixed=lamc)
+    assert np.abs(free - held0).max() > 1e-3
+    assert np.abs(held0 - held).max() > 1e-3
+
+
+def test_compiled_averaged_model_rejects_bad_input():
+    p = load_helicopter("paper")
+    r = trim.trim(p, "hover")
+    with pytest.raises(ModelError, match="X must be"):
+        fast.averaged_batch(p, r.x_trim[:40][None], r.u_trim)
+    with pytest.raises(ModelError, match="U must be"):
+        fast.averaged_batch(p, r.x_trim[None], r.u_trim[:3])
+    with pytest.raises(ModelError, match="lambdac_fixed"):
+        fast.averaged_batch(p, r.x_trim[None], r.u_trim, 11.0, float("nan"))
+    with pytest.raises(ModelError, match="backend"):
+        model.averaged_batch(p, r.x_trim[None], r.u_trim, backend="fortran")
+    with pytest.raises(ModelError, match="hub_free_body"):
+        model.evaluate(p, r.x_trim, r.u_trim, np.array([0.0]), True, hub_free_body="no")

@@ -208,14 +208,19 @@ def test_free_aircraft_in_vacuum_conserves_linear_momentum(params):
     np.testing.assert_allclose(p1, p0, atol=1e-6 * np.linalg.norm(p0) + 1e-6)
 
 
-@pytest.mark.parametrize("config", ["paper", "padfield"])
-def test_hub_free_body_equals_the_whole_system_balance_for_exact_blades(config):
+@pytest.mark.parametrize(
+    "config, hinge", [("paper", None), ("padfield", None), ("paper", 0.285)]
+)  # the hinge-offset terms of the free body too
+def test_hub_free_body_equals_the_whole_system_balance_for_exact_blades(config, hinge):
     """The airframe rows of the paper's formulation (model._assemble: blade loads at the hinge,
     flap and lag hinge reactions, pitch-bearing moment) checked against the whole-system balance:
-    with the exact segment equations both are the same dynamics (the free-body split is exact
-    up to the lag axis of the outer segments, a second-order difference).  A wrong reaction sign
-    or axis gives 0.03-0.7 rad/s^2 at trim; this gives < 1e-4."""
-    p = load_helicopter(config, segment_outboard_loads=1.0)
+    with the exact segment equations both are the same dynamics up to second order (the outer
+    segments lag about their own flapped normals).  At trim this is what catches a wrong
+    reaction sign or axis or a missing term (0.001-0.7 rad/s^2; this gives < 1e-4); the
+    perturbed state checks the mass-matrix blocks (1e-5 of the largest entry) and the airframe
+    rows to the second-order size (2e-3 rad/s^2)."""
+    over = {} if hinge is None else {"hinge_offset": hinge}
+    p = load_helicopter(config, segment_outboard_loads=1.0, **over)
     rng = np.random.default_rng(4)
     for cond in ("hover", "level:80kt"):
         r = trim.trim(p, cond)
@@ -228,3 +233,4 @@ def test_hub_free_body_equals_the_whole_system_balance_for_exact_blades(config):
         f = model.evaluate(p, x, r.u_trim, np.array([0.4]), False, hub_free_body=True).xdot[0]
         assert np.abs(w).max() > 1.0
         np.testing.assert_allclose(f, w, atol=1e-5 * np.abs(w).max())
+        assert np.abs(f[3:6] - w[3:6]).max() < 2e-3

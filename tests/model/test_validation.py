@@ -170,8 +170,9 @@ def test_b_against_appendix(bcomp):
             checked["lag_cross"] += 1
         # Pinned, not explained: the bending rows' cross terms (collective rows from theta_s,
         # sine rows from theta_0), which scale with the advance ratio: segment 2 -8 %, segment 3
-        # -12 % (the exact segment equations give -20 % for both), while the root-flap cross
-        # terms (0.159, 0.318) agree within 3 %.
+        # -12 % (the exact segment equations with these values: -7 % and -11 %; with the earlier
+        # segment split 0.315 / 0.456, -20 %), while the root-flap cross terms (0.159, 0.318)
+        # agree within 3 %.
         if e["state"][:5] in ("beta2", "beta3") and not diag:
             assert e["frozen_error"] == pytest.approx(-0.10, abs=0.03), e
             checked["bend_cross"] += 1
@@ -230,7 +231,8 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
     blade equations: each segment row holds its own strips only (rotor.test_mask).  Our `paper`
     configuration (calibrated to them, tools/calibrate_model.py stage 1) reproduces every
     stiffness, damping, Coriolis and gyroscopic entry (|a| >= 0.5) within 10 %; with the exact
-    segment equations and the same values the root-flap stiffness and damping are 20-90 % off."""
+    segment equations and the same values the root-flap stiffness is ~90 % and its damping ~20 %
+    off (20-25 % after refitting the segments and springs, tools/calibrate_model.py)."""
     from heli_plant_node.validation import a_comparison
 
     rows = a_comparison(params)["level_40kt"]
@@ -244,6 +246,6 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
     # The airframe q row, pitch moment per unit longitudinal flapping: paper -0.005, ours -0.003
     # with the hub free body of model.py (the whole-system balance with these blade rows gives
     # +0.085, the wrong sign).  Pinned: sign and size; the paper's M_q (-0.008) is not reached
-    # (ours -0.0014).
+    # (ours -0.0019).
     q = {e["column"]: e for e in rows if e["state"] == "q"}
     assert -0.006 < q["beta_c"]["ours"] < -0.002

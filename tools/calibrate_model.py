@@ -10,13 +10,21 @@ a tenth of what the printed torque balance needs (model_data.md note 6), so no p
 set reaches both.
 
 Stage 1 (before the trims, fit_blade): the blade structure (segment lengths, hinge offset, inner
-bending spring and damper, lag damper) is fitted to the cyclic columns of the hover appendix B_p
-and to the readable 40 kt appendix A_p rotor rows (config/paper/appendix_A_rows.yaml), with the
-inflow frozen as the paper's matrices imply.  Result for `paper` (segment_outboard_loads = 0, the
-paper's segment equations, rotor.test_mask): segments of 0.334 / 0.332 / 0.334, no hinge offset,
-bend_spring_1 1.88e5 N m/rad, bend_damper_1 687 N m s/rad, lag_damper 1618 N m s/rad; 42 of
-the 53 scaled residuals within 0.05.  The same fit with the exact segment equations leaves the
-root-flap stiffness and damping 20-25 % off (cost 0.11 against 0.0001 in a 3-segment hand model).
+bending spring and damper, lag damper, drag rise) is fitted to the cyclic columns of the hover
+appendix B_p and to the readable 40 kt appendix A_p rotor rows (config/paper/appendix_A_rows.yaml),
+with the inflow frozen as the paper's matrices imply.  Result for `paper` (the paper's segment
+equations, segment_outboard_loads = 0, and its inflow distribution, wake_skew_azimuthal = 0):
+segments of 0.334 / 0.335 / 0.331, no hinge offset, bend_spring_1 1.89e5 N m/rad, bend_damper_1
+697 N m s/rad, lag_damper 1303 N m s/rad, drag_rise 0.055; 47 of the 53 scaled residuals within
+0.05.  The same fit with the exact segment equations leaves the root-flap stiffness and damping
+20-25 % off (cost 0.11 against 0.0001 in a 3-segment hand model).
+
+The inflow distribution was chosen by its fit (2026-12-14): with eq. 10's lambda_c applied as
+Pitt-Peters' lambda_c (r/R) cos(psi) the trim fit ends at cost 26.1, with the 80 kt collective
+0.221 and a disc tilted 0.02 rad forward (printed 0.249 and level) and the 40 kt B_p lag
+diagonals 45 % low; with lambda_c r/R on every azimuth ("linearly distributed along the blade")
+it ends at 16.4 with both 80 kt values and the lag diagonals within tolerance (the 40 kt lag
+cross terms then go from +3 % to -13 %).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).
@@ -175,6 +183,7 @@ BLADE_FIT = {
     "bend_spring_1": (2e4, 2e6),
     "bend_damper_1": (0.0, 1e4),
     "lag_damper": (0.0, 2e4),
+    "drag_rise": (0.0, 1.0),
 }
 
 
@@ -184,11 +193,10 @@ def fit_blade(base) -> tuple[dict, np.ndarray]:
     Targets: the cyclic columns of the hover appendix B_p (B_ROWS) and every readable 40 kt A_p
     entry of the rotor rows (paper_data.appendix_a_rows), both with the inflow frozen as the
     paper's matrices imply.  These depend on the blade's mass, stiffness and aerodynamic
-    distribution only.  Result for `paper` (segment_outboard_loads = 0): thirds, no hinge offset,
-    1.88e5 N m/rad and 687 N m s/rad bring 42 of the 53 scaled residuals within 0.05; the others
-    are the hover lag B_p (+0.06), forward-speed couplings of the u and v columns (-0.16 to
-    -0.19), p and q columns (0.08-0.10) and zeta_s_dot / beta_c (-0.17).  With the exact
-    segment equations (= 1) the same fit leaves the root-flap stiffness and damping 20-25 % off.
+    distribution only.  Result for `paper`: see the module docstring; the six residuals beyond
+    0.05 are the u, p and q columns of the segment rows and zeta_s_dot / beta_c (up to 0.10).  With the
+    exact segment equations (= 1) the same fit leaves the root-flap stiffness and damping
+    20-25 % off.
     """
     from heli_plant_node.linearize import linearize
     from heli_plant_node.paper_data import appendix_a_rows, appendix_b

@@ -37,6 +37,7 @@ parameters:
   shaft_tilt: {value: 0.0872665, unit: rad, source: "model_data.md, grade C: 5 deg forward"}
   wake_skew_gain: {value: 1.4726216, unit: "-", source: "Pitt-Peters 15 pi / 32 (model_data.md note 1)"}
   wake_skew_w_sign: {value: -1.0, unit: "-", source: "momentum sign: chi = atan(u / (lambda_0 - w)), consistent with eq. 11"}
+  wake_skew_azimuthal: {value: 1.0, unit: "-", source: "Pitt-Peters: lambda_c (r/R) cos(psi) (Leishman 2006)"}
   fuselage_length: {value: 14.06, unit: m, source: "model_data.md, grade B"}
   fuselage_height: {value: 2.48408, unit: "m", source: "calibrated: tools/calibrate_model.py --modes-only, Table 1 padfield, rms 3.07 (fitted with hinge_offset 0.285 and no tail-rotor inflow; kept: a refit with both changes, --modes-only, drives three of the four to their bounds)"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}

@@ -18,34 +18,35 @@ parameters:
   chord: {value: 0.5401, unit: m, source: "model_data.md, grade A-"}
   lift_slope: {value: 5.73, unit: 1/rad, source: "model_data.md, grade A-"}
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
-  hinge_offset: {value: 0.0, unit: "m", source: "calibrated (at its bound 0, a centre-spring blade as in Padfield): tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  hinge_offset: {value: 0.0, unit: "m", source: "calibrated (at its bound 0, a centre-spring blade as in Padfield): tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.333696, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
-  segment_fraction_2: {value: 0.332062, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  segment_fraction_1: {value: 0.333998, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
+  segment_fraction_2: {value: 0.334977, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 457145.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
-  lag_damper: {value: 1618.11, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
-  bend_spring_1: {value: 188101.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
-  bend_spring_2: {value: 162061.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
-  bend_damper_1: {value: 687.454, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.061"}
+  lag_spring: {value: 488992.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.93"}
+  lag_damper: {value: 1303.43, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
+  bend_spring_1: {value: 189215.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
+  bend_spring_2: {value: 185992.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.93"}
+  bend_damper_1: {value: 696.589, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
   bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
   segment_outboard_loads: {value: 0.0, unit: "-", source: "paper formulation, inferred: each segment row holds the moments of its own strips about its inner joint only; reproduces the readable 40 kt appendix A_p rows (config/paper/appendix_A_rows.yaml), which the exact equations (1) cannot (rotor.test_mask, tools/calibrate_model.py stage 1)"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
-  drag_rise: {value: 0.3, unit: 1/rad^2, source: "model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2"}
+  drag_rise: {value: 0.05504, unit: "1/rad^2", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.033"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
-  hub_x: {value: 0.0822035, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
+  hub_x: {value: 0.0810521, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.93"}
   shaft_tilt: {value: 0.0, unit: rad, source: "model_data.md note 5: the paper's trims imply none"}
   wake_skew_gain: {value: 2.0488648, unit: "-", source: "paper eq. 10 as printed: 15 pi / 23"}
   wake_skew_w_sign: {value: 1.0, unit: "-", source: "paper eq. 10: chi = atan(u / (w + lambda_0))"}
+  wake_skew_azimuthal: {value: 0.0, unit: "-", source: "the paper (inferred): eq. 10 lambda_c applied as lambda_c r/R on every azimuth ('the downwash is linearly distributed along the blade'); with it the 80 kt theta_0 and theta_A trims, the 40 kt B_p lag rows and bending cross terms match, with Pitt-Peters cos(psi) they cannot (tools/calibrate_model.py docstring)"}
   fuselage_length: {value: 14.06, unit: m, source: "model_data.md, grade B"}
   fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.0723792, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
+  fuselage_cd_friction: {value: 0.0314137, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.93"}
   fuselage_cd_pressure: {value: 0.5, unit: "-", source: "unpublished; Hoerner crossflow order"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
   fuselage_lift_factor: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
-  tail_thrust_gain: {value: 37538.8, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 1.17"}
+  tail_thrust_gain: {value: 37757.1, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.93"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}

@@ -56,7 +56,7 @@ _P_NAMES = (
     "bend_damper_2", "fuselage_mass", "mass", "gravity", "fuselage_downwash_factor",
     "tail_thrust_gain", "tail_hub_drag_area", "tailplane_area", "tailplane_arm",
     "tailplane_lift_slope", "fin_area", "fin_arm", "fin_height", "fin_lift_slope",
-    "tail_thrust_velocity_gain", "segment_outboard_loads",
+    "tail_thrust_velocity_gain", "segment_outboard_loads", "wake_skew_azimuthal",
 )  # fmt: skip
 _I = {n: i for i, n in enumerate(_P_NAMES)}
 
@@ -360,7 +360,7 @@ def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, 
             tx[b, p], ty[b, p], tz[b, p] = t0, t1, t2
             nx[b, p], ny[b, p], nz[b, p] = n0, n1, n2
             theta[b, p] = u[0] + u[1] * c + u[2] * s + prm[8] * arclen[p] / R
-            coscyc[b, p] = c * a_ / R
+            coscyc[b, p] = (c if prm[34] == 1.0 else 1.0) * a_ / R  # rotor.AeroContext
 
 
 @_njit

@@ -56,6 +56,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "shaft_tilt": ("any", "rad"),
     "wake_skew_gain": ("nonneg", "-"),
     "wake_skew_w_sign": ("any", "-"),
+    "wake_skew_azimuthal": ("any", "-"),  # 0 or 1, checked in __post_init__
     "fuselage_length": ("pos", "m"),
     "fuselage_height": ("pos", "m"),
     "fuselage_nose_x": ("any", "m"),
@@ -124,6 +125,7 @@ class HelicopterParams:
     shaft_tilt: float
     wake_skew_gain: float
     wake_skew_w_sign: float
+    wake_skew_azimuthal: float
     fuselage_length: float
     fuselage_height: float
     fuselage_nose_x: float
@@ -180,6 +182,11 @@ class HelicopterParams:
             raise ConfigError(
                 "segment_outboard_loads: 1 (each segment row carries the loads of the segments"
                 " outboard of it, exact) or 0 (its own strips only, as the paper's A_p implies)"
+            )
+        if self.wake_skew_azimuthal not in (0.0, 1.0):
+            raise ConfigError(
+                "wake_skew_azimuthal: 1 (lambda_c (r/R) cos psi, Pitt-Peters) or 0 (lambda_c (r/R)"
+                " on every azimuth, the paper's 'linearly distributed along the blade')"
             )
         if self.wake_skew_w_sign not in (-1.0, 1.0):
             raise ConfigError("wake_skew_w_sign: +1 (paper eq. 10: w + lambda_0) or -1")

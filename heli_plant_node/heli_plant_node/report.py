@@ -22,23 +22,33 @@ CONTRADICTIONS = (
     " only ~0.4 kN, while the printed yaw balance (theta_T = 0.0952, ~30 kN m rotor torque at a"
     " ~9 m arm) needs ~3.4 kN (model_data.md note 6); our trim balances both (phi_A ~ -0.03), and"
     " the lateral cyclic theta_c follows the lateral flapping.",
-    "80 kt theta_A - beta_c = -0.0015 rad in eq. 25: a level tip-path plane, i.e. no propulsive"
-    " tilt although the fuselage has drag; our trim tilts the disc ~0.02 rad forward, with less"
-    " collective (0.22, Padfield's Puma ~0.2) than the printed 0.249.",
+    "Inflow distribution (`paper`): the paper's lambda_c is applied as lambda_c r/R on every"
+    " azimuth ('the downwash is linearly distributed along the blade'), not with Pitt-Peters'"
+    " cos(psi) that its name (a cyclic component) suggests: only then are the printed 80 kt"
+    " collective and level tip-path plane (theta_A - beta_c = -0.0015) and the 40 kt B_p lag"
+    " rows and bending cross terms reproduced (params.wake_skew_azimuthal; `padfield` keeps"
+    " cos(psi)).",
+    "80 kt theta_T (0.0594): with no hinge offset and no tail-rotor inflow term, theta_T (yaw"
+    " balance) and zeta_0 (the lag spring carries the torque) both follow the rotor torque, so"
+    " their 80 kt / hover ratios are equal in our model (0.79); the paper's are 0.62 and 0.72."
+    " Our zeta_0 matches, so theta_T is 0.073.  The 80 kt theta_c, phi_A and beta_s are off in"
+    " the hover pattern (not explained).",
     "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
     " 0.39), the hover heave mode and the w columns of the A_p rotor rows are only reproduced"
     " with the inflow (lambda_0 and lambda_c) held at trim (the u columns are 15-20 % off either"
     " way); our default eliminates the"
     " inflow (eq. 11), so A and B are reported both ways.",
-    "40 kt lag rows of B_p stay at the hover value (0.091-0.096); ours halve with the inflow"
-    " velocity U_P (the in-plane force dL U_P / U_T of eq. 7), as the paper's own trims say the"
-    " inflow does (lambda_0 11.3 m/s in hover, 3.3 m/s at 80 kt).",
-    "Table 1: the paper's 'our model' column is reproduced only in part (tables above): with the"
-    " inflow frozen the hover 1st mode matches and the heave subsidence is within 2 % (ours a"
-    " pair of damping ratio 0.9997, so the strict match counts it out); the 80 kt oscillations are"
-    " stable as in Table 1 (the spiral mode is near neutral, +0.004 1/s) but not within"
-    " 15 % / 0.05.  The paper's yaw-rate entries of the blade rows"
-    " are ~1e-4 (ours up to 0.2): its blade kinematics seem to leave out the fuselage yaw rate.",
+    "40 kt lag cross terms of B_p (collective row from theta_s, sine row from theta_0): ours are"
+    " 13 % low with the paper's inflow distribution (with Pitt-Peters' they match, but the lag"
+    " diagonals are then 45 % low); not explained.",
+    "Table 1: the paper's 'our model' column is reproduced only in part (tables above): the"
+    " hover 4th mode (-1.29 against -1.154) with the inflow eliminated, the hover 1st mode with"
+    " it frozen, and the frozen-inflow heave subsidence within 1 % (ours a pair with imaginary"
+    " part 0.012, so the strict match counts it out); the 80 kt oscillations are stable as in"
+    " Table 1 (the spiral mode is near neutral, +0.012 1/s) but not within 15 % / 0.05.  The"
+    " paper's airframe rows differ: its 40 kt M_q is -0.008 (ours -0.002).  Its yaw-rate"
+    " entries of the blade rows are ~1e-4 (ours up to 0.2): its blade kinematics seem to leave"
+    " out the fuselage yaw rate.",
     "Hover chi, lambda_c: the paper's 'hover' speed is not printed; 0.534 kt is inferred from"
     " its chi = 0.0237 (model_data.md note 3).",
 )

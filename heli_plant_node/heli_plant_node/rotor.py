@@ -280,7 +280,10 @@ class AeroContext:
         self.ut0 = -np.einsum("kbpi,kbpi->kbp", w_rot, kin.t_hat)
         self.up0 = -np.einsum("kbpi,kbpi->kbp", w_rot, kin.n_hat)
         self.theta = pitch(params, geo, u, kin.psi_i)
-        self.coscyc = np.cos(kin.psi_i)[..., None] * kin.r_hub_station / params.radius
+        # eq. 10's lambda_c: (r/R) cos(psi) (Pitt-Peters), or (r/R) alone on every azimuth
+        # (params.wake_skew_azimuthal = 0: "linearly distributed along the blade", the paper)
+        az = np.cos(kin.psi_i)[..., None] if params.wake_skew_azimuthal == 1.0 else 1.0
+        self.coscyc = az * kin.r_hub_station / params.radius
 
     def _strip(self, lambda0: np.ndarray, lambdac: np.ndarray):
         prm, kin = self.params, self.kin
@@ -302,7 +305,8 @@ class AeroContext:
         return (normal * kin.n_hat[..., 2] - chordwise * kin.t_hat[..., 2]).sum(axis=(1, 2))
 
     def loads(self, lambda0: np.ndarray, lambdac: np.ndarray) -> BladeAero:
-        """Strip forces for downwash lambda0 + lambdac (r/R) cos(psi) (K,) each."""
+        """Strip forces for downwash lambda0 + lambdac (r/R) cos(psi) (K,) each (or without the
+        cos(psi), params.wake_skew_azimuthal)."""
         normal, chordwise = self._strip(lambda0, lambdac)
         kin = self.kin
         f = normal[..., None] * kin.n_hat - chordwise[..., None] * kin.t_hat

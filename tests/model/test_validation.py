@@ -42,29 +42,39 @@ def test_hover_trim_against_eq25(params):
     # is about the flapping change, here 0.018 against 0.015).
     f_tail = params.tail_thrust_gain * ours["theta_T"]
     assert f_tail > 3000.0
-    assert ours["phi_A"] == pytest.approx(-0.0323, abs=0.005)
-    assert ours["beta_s"] == pytest.approx(0.0168, abs=0.005)
-    assert ours["theta_c"] == pytest.approx(0.0275, abs=0.005)
+    assert ours["phi_A"] == pytest.approx(-0.0329, abs=0.005)
+    assert ours["beta_s"] == pytest.approx(0.0165, abs=0.005)
+    assert ours["theta_c"] == pytest.approx(0.0253, abs=0.005)
     d_cyc, d_flap = ours["theta_c"] - paper["theta_c"], ours["beta_s"] - paper["beta_s"]
     assert d_cyc == pytest.approx(d_flap, rel=0.5)
 
 
 def test_80kt_trim_against_eq25(params):
     ours, paper = _ours(params, "level:80kt"), eq25_trim("level_80kt")
-    for k in ("theta_s", "theta_T", "beta_0", "beta_c", "beta_s", "beta2_0", "beta3_0"):
+    for k in ("theta_0", "theta_s", "theta_A", "beta_0", "beta_c", "beta2_0", "beta3_0"):
         assert ours[k] == pytest.approx(paper[k], abs=0.01), k
-    for k in ("lambda_0", "lambda_c", "chi"):
+    for k in ("lambda_0", "lambda_c", "chi", "zeta_0"):
         assert ours[k] == pytest.approx(paper[k], rel=0.05), k
-    # Pinned (contradiction): the printed 80 kt tip-path plane is level with the horizon
-    # (theta_A - beta_c = -0.0015 rad), i.e. no propulsive thrust tilt although the fuselage has
-    # drag; our trim tilts the disc forward by beta_c - theta_A ~ 0.02 rad to balance the drag
-    # and needs less collective (0.221, Padfield's Puma ~0.2) than the printed 0.249.
-    # theta_c (ours 0.064, printed 0.024) and phi_A (ours -0.018, printed -0.0035) are pinned but
-    # NOT explained by this: the lateral flapping beta_s matches the printed one.
-    tilt = ours["beta_c"] - ours["theta_A"]
-    assert 0.01 < tilt < 0.04
-    assert abs(paper["beta_c"] - paper["theta_A"]) < 0.002  # data pin: the printed contradiction
-    pinned = {"theta_0": 0.2211, "theta_c": 0.0637, "theta_A": 0.0171, "phi_A": -0.0176}
+    # The printed level tip-path plane (theta_A - beta_c = -0.0015) and collective (0.249) are
+    # reproduced with the paper's inflow distribution (lambda_c r/R on every azimuth,
+    # params.wake_skew_azimuthal = 0); with Pitt-Peters' cos(psi) the disc tilts ~0.02 rad
+    # forward and the collective is 0.221 (tools/calibrate_model.py docstring).
+    assert abs(ours["theta_A"] - ours["beta_c"]) < 0.005
+    # Pinned (contradiction): theta_T.  With no hinge offset and no tail-rotor inflow term both
+    # theta_T (yaw balance) and zeta_0 (the lag spring carries the torque) follow the rotor
+    # torque, so their 80 kt / hover ratios are equal in our model (0.79, 0.80); the paper's are
+    # 0.62 and 0.72, so no torque law reaches both.  Our zeta_0 matches the printed one.
+    hover = _ours(params, "hover")
+    assert ours["theta_T"] / hover["theta_T"] == pytest.approx(
+        ours["zeta_0"] / hover["zeta_0"], rel=0.03
+    )
+    assert paper["theta_T"] / eq25_trim("hover")["theta_T"] < 0.9 * (
+        paper["zeta_0"] / eq25_trim("hover")["zeta_0"]
+    )  # data pin: the printed ratios disagree
+    # theta_c, phi_A and beta_s (ours 0.044, -0.028, 0.017; printed 0.024, -0.0035, -0.0005) are
+    # pinned but NOT explained; their pattern (bank and lateral flapping against a larger tail
+    # force) is that of the hover contradiction.
+    pinned = {"theta_T": 0.0733, "theta_c": 0.0436, "phi_A": -0.0283, "beta_s": 0.0171}
     for k, v in pinned.items():
         assert ours[k] == pytest.approx(v, abs=0.005), k
 
@@ -78,20 +88,21 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
     """Our eigenvalues beside Table 1 ("our model"): the same kinds of modes, pinned values.
 
     Quantitative agreement (15 % / 0.05) is reached for one hover mode with the inflow frozen
-    (below), not in general (report: hover 1st mode +18 % frequency, 2nd +5 % but damping ratio
-    +0.09).  What holds: hover has two unstable oscillations and stable real modes, and every
-    80 kt oscillation is stable, as in Table 1; the 80 kt spiral mode is near neutral (ours
-    +0.004 1/s, a doubling time of ~160 s; Table 1 -0.028).
+    and one with it eliminated (below, report), not in general (hover 1st mode: frequency -3 %
+    but damping ratio +0.24).  What holds: hover has two unstable oscillations and stable real
+    modes, and every 80 kt oscillation is stable, as in Table 1; the 80 kt spiral mode is near
+    neutral (ours +0.012 1/s, a doubling time of ~60 s; Table 1 -0.028).
     """
     hover = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
     m1, m2 = hover[(0.1753, 0.5816)], hover[(0.0779, 0.4357)]
     assert m1["ours"][0] > 0 and m1["ours"][1] > 0.3  # unstable oscillation
     assert m2["ours"][0] > 0 and m2["ours"][1] > 0.3  # unstable oscillation
     assert hover[(-0.1514, 0.0)]["ours"][0] < 0 and hover[(-0.1514, 0.0)]["ours"][1] == 0
-    assert abs(m1["freq_error"]) < 0.25 and abs(m2["freq_error"]) < 0.15
+    assert abs(m1["freq_error"]) < 0.1 and abs(m2["freq_error"]) < 0.2
+    assert hover[(-1.154, 0.0)]["ok"]  # the 4th mode: -1.29 against -1.154
     at80 = modes["level_80kt"]["flight_modes"]
     assert max(z[0] for z in at80 if z[1] > 1e-6) < 0.0  # every 80 kt oscillation stable
-    assert max(z[0] for z in at80) < 0.01  # the spiral mode near neutral
+    assert max(z[0] for z in at80) < 0.02  # the spiral mode near neutral
 
     # pinned values (rad/s)
     def key(z):
@@ -99,23 +110,21 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 
     got = np.array(sorted((complex(*z) for z in modes["hover"]["flight_modes"]), key=key))
     want = np.array(
-        sorted([-1.741 + 0.256j, 0.198 + 0.689j, 0.040 + 0.462j, -0.109, -0.349], key=key)
+        sorted([-2.156, -1.293, 0.032 + 0.583j, 0.150 + 0.496j, -0.336, -0.114], key=key)
     )
     np.testing.assert_allclose(got, want, atol=0.03)
 
 
 def test_frozen_inflow_reproduces_the_papers_hover_modes(modes):
     """With the inflow frozen (as the paper's A_p and B_p imply) the hover 1st mode is within
-    15 % / 0.05 of Table 1 (0.169 + 0.502i against 0.175 + 0.582i) and the heave subsidence moves
-    from -0.35 (Padfield -0.33) to -1.17 (the paper's 4th mode -1.154): ours is a pair with
-    damping ratio 0.9997 there, not a real mode, so the strict match counts it as a miss."""
+    15 % / 0.05 of Table 1 (0.170 + 0.502i against 0.175 + 0.582i) and the heave subsidence moves
+    from -0.34 (Padfield -0.33) to -1.159 (the paper's 4th mode -1.154): ours is a pair with
+    imaginary part 0.012 there, not a real mode, so the strict match counts it as a miss."""
     frozen = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours_frozen_inflow"]}
     assert frozen[(0.1753, 0.5816)]["ok"]
     heave = frozen[(-1.154, 0.0)]
-    assert heave["ours"][0] == pytest.approx(-1.154, rel=0.02)
-    assert abs(heave["ours"][1]) < 0.06
-    elim = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
-    assert not elim[(-1.154, 0.0)]["ok"]
+    assert heave["ours"][0] == pytest.approx(-1.154, rel=0.01)
+    assert abs(heave["ours"][1]) < 0.02
 
 
 def test_rotor_modes_as_in_figure_6(modes):
@@ -143,14 +152,14 @@ def test_b_against_appendix(bcomp):
     """
     hover = bcomp["hover_1kt"]
     for e in hover:
-        assert abs(e["frozen_error"]) <= 0.07, e
+        assert abs(e["frozen_error"]) <= 0.03, e
         if e["input"] != 0:  # cyclic columns do not move the mean inflow
-            assert abs(e["eliminated_error"]) <= 0.07, e
+            assert abs(e["eliminated_error"]) <= 0.03, e
     root = next(e for e in hover if e["state"] == "beta_0_dot" and e["input"] == 0)
     assert abs(root["eliminated"]) < 0.1
-    # 40 kt: flap and bending rows within 2 % on the diagonal; lag rows pinned: the paper's lag
-    # effectiveness stays 0.091-0.096 from hover to 40 kt, ours halves with the inflow velocity
-    # U_P (eq. 7: in-plane force dL U_P/U_T), so 40 kt lag rows are ~ -45 %.
+    # 40 kt: every entry within 10 % but the two lag cross terms (pinned below); the lag rows
+    # match only with the paper's inflow distribution (params.wake_skew_azimuthal = 0: with
+    # Pitt-Peters' cos(psi) they are -45 %).
     level = bcomp["level_40kt"]
     checked = {"diag": 0, "lag": 0, "lag_cross": 0, "bend_cross": 0, "root_cross": 0}
     for e in level:
@@ -163,21 +172,19 @@ def test_b_against_appendix(bcomp):
             assert abs(e["frozen_error"]) <= 0.02, e
             checked["diag"] += 1
         if e["state"].startswith("zeta") and diag:
-            assert e["frozen_error"] == pytest.approx(-0.45, abs=0.05), e
-            checked["lag"] += 1
-        if e["state"].startswith("zeta") and not diag:
             assert abs(e["frozen_error"]) <= 0.05, e
+            checked["lag"] += 1
+        # Pinned, not explained: the lag cross terms (collective row from theta_s, sine row from
+        # theta_0) are 13 % below the paper's (with Pitt-Peters' cos(psi) they match, while the
+        # lag diagonals do not).
+        if e["state"].startswith("zeta") and not diag:
+            assert e["frozen_error"] == pytest.approx(-0.13, abs=0.02), e
             checked["lag_cross"] += 1
-        # Pinned, not explained: the bending rows' cross terms (collective rows from theta_s,
-        # sine rows from theta_0), which scale with the advance ratio: segment 2 -8 %, segment 3
-        # -12 % (the exact segment equations with these values: -7 % and -11 %; with the earlier
-        # segment split 0.315 / 0.456, -20 %), while the root-flap cross terms (0.159, 0.318)
-        # agree within 3 %.
         if e["state"][:5] in ("beta2", "beta3") and not diag:
-            assert e["frozen_error"] == pytest.approx(-0.10, abs=0.03), e
+            assert abs(e["frozen_error"]) <= 0.04, e
             checked["bend_cross"] += 1
         if e["state"][:5] == "beta_" and not diag:
-            assert abs(e["frozen_error"]) <= 0.04, e
+            assert abs(e["frozen_error"]) <= 0.03, e
             checked["root_cross"] += 1
     assert checked == {"diag": 9, "lag": 3, "lag_cross": 2, "bend_cross": 4, "root_cross": 2}
     assert sum(checked.values()) == len(level)

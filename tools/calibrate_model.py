@@ -194,9 +194,9 @@ def fit_blade(base) -> tuple[dict, np.ndarray]:
     entry of the rotor rows (paper_data.appendix_a_rows), both with the inflow frozen as the
     paper's matrices imply.  These depend on the blade's mass, stiffness and aerodynamic
     distribution only.  Result for `paper`: see the module docstring; the six residuals beyond
-    0.05 are the u, p and q columns of the segment rows and zeta_s_dot / beta_c (up to 0.10).  With the
-    exact segment equations (= 1) the same fit leaves the root-flap stiffness and damping
-    20-25 % off.
+    0.05 are the u, p and q columns of the segment rows and zeta_s_dot / beta_c (up to 0.10).
+    With the exact segment equations (= 1) the same fit leaves the root-flap stiffness and
+    damping 20-25 % off.
     """
     from heli_plant_node.linearize import linearize
     from heli_plant_node.paper_data import appendix_a_rows, appendix_b

@@ -34,9 +34,9 @@ CONTRADICTIONS = (
     " Our zeta_0 matches, so theta_T is 0.073.  The 80 kt theta_c, phi_A and beta_s are off in"
     " the hover pattern (not explained).",
     "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
-    " 0.39), the hover heave mode and the w columns of the A_p rotor rows are only reproduced"
-    " with the inflow (lambda_0 and lambda_c) held at trim (the u columns are 15-20 % off either"
-    " way); our default eliminates the"
+    " 0.39), the hover heave mode and the w and u columns of the A_p rotor rows (frozen: within"
+    " 6 %; eliminated: up to 42 % off) are only reproduced with the inflow (lambda_0 and"
+    " lambda_c) held at trim; our default eliminates the"
     " inflow (eq. 11), so A and B are reported both ways.",
     "40 kt lag cross terms of B_p (collective row from theta_s, sine row from theta_0): ours are"
     " 13 % low with the paper's inflow distribution (with Pitt-Peters' they match, but the lag"

@@ -31,14 +31,15 @@ to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for 
 
 Stage 4 (--joint): every unpublished or C/D-graded value (JOINT_FIT, with physical bounds) fitted
 to eq. 25 and Table 1 at once; the paper's column is compared with frozen-inflow eigenvalues (see
-JointFit).  Result for `paper` (2026-12-14, before stage 1 used the A_p rows and the paper's
-segment equations; not re-run since, not written to the YAML): the cost falls from 502 to
-190 but only 2 of the 10 Table 1 modes come within 15 % / 0.05, the trims get worse (hover beta2_0
-+5.4, 80 kt theta_A -3.4 tolerances) and seven values end on a bound, the hinge offset at 0 among
-them: Table 1 asks for a softer hub (hover roll/pitch -1.0 +- 0.34i; ours -2.55 +- 0.32i with
-e = 0.285 m, -1.24 +- 0.76i with e = 0) while eq. 25 asks for a stiffer one (hover beta_0 0.047;
-with e = 0 the trim-only refit misses hover theta_c by 0.014 rad and its cost rises from 42 to 84).
-The YAML keeps the trim fit, which the MPC examples (hover, 40 kt) depend on.
+JointFit).  Result for `paper` with the paper's segment equations and inflow distribution
+(2026-12-14, `--joint --max-nfev 40`, 6 s, not written to the YAML): the cost falls from 326 to
+148, with six values on a bound (hub height 1.8, tail arm 9.5, tail height 1.0, hub drag area
+0.5, bend_spring_2 2e6, lag damper 1e3): Table 1 asks for more airframe damping than physical
+values give (the paper's 40 kt A_p M_q is -0.0079, ours -0.0019; its 80 kt first mode
+-0.53 +- 2.59i needs a tail-rotor side force that grows with sideslip, which eq. 16 leaves out:
+a tail-rotor inflow gain of 273 N s/m, padfield's, would give -0.46 +- 2.56i).  The YAML keeps
+the stage 1 + trim fit.  (Before the paper's equations the joint fit ended at 190 from 502, also
+on its bounds.)
 
 --scan KEY=V1,V2,...: the Table 1 counts for each value of one parameter; --set KEY=VALUE holds a
 value other than the YAML's during a fit.

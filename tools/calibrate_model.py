@@ -35,7 +35,7 @@ JointFit).  Result for `paper` with the paper's segment equations and inflow dis
 (2026-12-14, `--joint --max-nfev 40`, 6 s, not written to the YAML): the cost falls from 326 to
 148, with six values on a bound (hub height 1.8, tail arm 9.5, tail height 1.0, hub drag area
 0.5, bend_spring_2 2e6, lag damper 1e3): Table 1 asks for more airframe damping than physical
-values give (the paper's 40 kt A_p M_q is -0.0079, ours -0.0019; its 80 kt first mode
+values give (the paper's 40 kt A_p M_q is -0.0079, ours -0.0017; its 80 kt first mode
 -0.53 +- 2.59i needs a tail-rotor side force that grows with sideslip, which eq. 16 leaves out:
 a tail-rotor inflow gain of 273 N s/m, padfield's, would give -0.46 +- 2.56i).  The YAML keeps
 the stage 1 + trim fit.  (Before the paper's equations the joint fit ended at 190 from 502, also

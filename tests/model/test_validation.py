@@ -253,6 +253,6 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
     # The airframe q row, pitch moment per unit longitudinal flapping: paper -0.005, ours -0.003
     # with the hub free body of model.py (the whole-system balance with these blade rows gives
     # +0.085, the wrong sign).  Pinned: sign and size; the paper's M_q (-0.008) is not reached
-    # (ours -0.0019).
+    # (ours -0.0017).
     q = {e["column"]: e for e in rows if e["state"] == "q"}
     assert -0.006 < q["beta_c"]["ours"] < -0.002

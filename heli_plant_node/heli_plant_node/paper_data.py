@@ -32,6 +32,14 @@ def _load(name: str) -> dict[str, Any]:
     return yaml.safe_load(path.read_text())
 
 
+def _section(name: str, condition: str) -> Any:
+    """One condition of a paper data file; ModelError naming the valid ones otherwise."""
+    data = _load(name)
+    if condition not in data:
+        raise ModelError(f"{name}: no condition {condition!r}; valid: {', '.join(data)}")
+    return data[condition]
+
+
 def validation_targets() -> dict[str, Any]:
     """validation_targets.yaml as a dict: eq. 25 trims, Table 1 modes, the MPC examples."""
     return _load("validation_targets.yaml")
@@ -44,7 +52,7 @@ def appendix_b(condition: str) -> np.ndarray:
     spurious. Dropping row 7 (index 6) puts every non-zero rotor row on a rate state
     (beta_0_dot, beta_c_dot, ...), where the controls enter the second-order blade equations.
     """
-    rows = np.array(_load("appendix_B_matrices.yaml")[condition], dtype=float)
+    rows = np.array(_section("appendix_B_matrices.yaml", condition), dtype=float)
     if rows.shape != (42, 4) or np.any(rows[6:11] != 0.0):
         raise ModelError(f"appendix B_p {condition}: unexpected layout {rows.shape}")
     return np.delete(rows, 6, axis=0)
@@ -59,5 +67,5 @@ def eq25_trim(condition: str) -> dict[str, float]:
 def appendix_a_rows(condition: str) -> dict[str, dict[str, float]]:
     """Readable appendix A_p entries (nondimensional) as row -> column -> value, for "level_40kt"
     or "hover_1kt" (config/paper/appendix_A_rows.yaml)."""
-    rows = _load("appendix_A_rows.yaml")[condition]
+    rows = _section("appendix_A_rows.yaml", condition)
     return {r: {c: float(v) for c, v in cols.items() if c != "line"} for r, cols in rows.items()}

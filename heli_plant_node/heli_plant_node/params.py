@@ -314,7 +314,10 @@ def load_helicopter(name_or_path: str | Path = "paper", **overrides: float) -> H
     _reject_unknown(entries)
     missing = sorted(set(_RULES) - set(entries))
     if missing:
-        raise ConfigError(f"{path.name}: missing key(s) {', '.join(missing)}")
+        raise ConfigError(
+            f"{path.name}: missing key(s) {', '.join(missing)}; add each as "
+            "'name: {value: ..., unit: ..., source: ...}' (see config/helicopter/puma_paper.yaml)"
+        )
     values = {k: e["value"] for k, e in entries.items()}
     _reject_unknown(overrides)
     values.update(overrides)

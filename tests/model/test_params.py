@@ -27,6 +27,9 @@ def test_configs_differ_where_documented():
     assert b.wake_skew_gain == pytest.approx(15 * math.pi / 32, rel=1e-6)
     assert a.shaft_tilt == 0.0 and b.shaft_tilt == pytest.approx(math.radians(5), rel=1e-5)
     assert a.fin_area == 0.0 and b.fin_area > 0 and b.tailplane_area > 0
+    # the paper's own segment equations and inflow distribution (rotor.py, calibrate_model.py)
+    assert (a.segment_outboard_loads, a.wake_skew_azimuthal) == (0.0, 0.0)
+    assert (b.segment_outboard_loads, b.wake_skew_azimuthal) == (1.0, 1.0)
 
 
 def _write(tmp_path, mutate):
@@ -47,6 +50,10 @@ def _write(tmp_path, mutate):
         (lambda p: p["Ixx"].update(value=float("inf")), "Ixx"),
         (lambda p: p["radius"].update(value="big"), "radius"),
         (lambda p: p["radius"].update(unit="ft"), "radius"),
+        # the two formulation switches take 0 or 1 only, with a message that says what each is
+        (lambda p: p["segment_outboard_loads"].update(value=-1.0), "segment_outboard_loads: 1"),
+        (lambda p: p["wake_skew_azimuthal"].update(value=0.5), "wake_skew_azimuthal: 1"),
+        (lambda p: p.pop("wake_skew_azimuthal"), "wake_skew_azimuthal; add each as"),
     ],
 )
 def test_bad_keys_are_rejected_by_name(tmp_path, mutate, key):

@@ -256,3 +256,12 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
     # (ours -0.0017).
     q = {e["column"]: e for e in rows if e["state"] == "q"}
     assert -0.006 < q["beta_c"]["ours"] < -0.002
+
+
+def test_paper_data_rejects_an_unknown_condition():
+    from heli_plant_node.errors import ModelError
+    from heli_plant_node.paper_data import appendix_a_rows, appendix_b
+
+    for f in (appendix_a_rows, appendix_b):
+        with pytest.raises(ModelError, match="no condition 'level_60kt'; valid: "):
+            f("level_60kt")

@@ -18,10 +18,13 @@ CONTRADICTIONS = (
     " the exact (Lagrange) equations leave the root-flap stiffness and damping 20-25 % off even"
     " after refitting the segments and springs.  This is not the exact"
     " dynamics of a segmented blade: `padfield` keeps the exact equations.",
-    "Hover phi_A and beta_s (eq. 25: -0.0057, 0.0021): they balance a tail-rotor side force of"
-    " only ~0.4 kN, while the printed yaw balance (theta_T = 0.0952, ~30 kN m rotor torque at a"
-    " ~9 m arm) needs ~3.4 kN (model_data.md note 6); our trim balances both (phi_A ~ -0.03), and"
-    " the lateral cyclic theta_c follows the lateral flapping.",
+    "Hover and 80 kt phi_A, beta_s, theta_c (eq. 25): the printed lateral trims balance a"
+    " tail-rotor side force of only ~0.4-0.7 kN, and the appendix B_p says the same: its theta_T"
+    " column (v, p, r rows) is 0.17-0.20 of ours, i.e. K_T ~ 6.4-7.5 kN/rad, and K_T times the"
+    " printed theta_T is 0.7 kN in hover.  The printed yaw balance (theta_T = 0.0952 against a"
+    " ~30 kN m rotor torque at a ~9 m arm) needs ~3.4 kN (model_data.md note 6).  Our trim"
+    " balances both, with K_T = 37.8 kN/rad from the yaw balance, so the aircraft banks"
+    " (phi_A ~ -0.03) and the disc tilts laterally (beta_s ~ +0.017, theta_c with it).",
     "Inflow distribution (`paper`): the paper's lambda_c is applied as lambda_c r/R on every"
     " azimuth ('the downwash is linearly distributed along the blade'), not with Pitt-Peters'"
     " cos(psi) that its name (a cyclic component) suggests: only then are the printed 80 kt"
@@ -31,8 +34,7 @@ CONTRADICTIONS = (
     "80 kt theta_T (0.0594): with no hinge offset and no tail-rotor inflow term, theta_T (yaw"
     " balance) and zeta_0 (the lag spring carries the torque) both follow the rotor torque, so"
     " their 80 kt / hover ratios are equal in our model (0.79); the paper's are 0.62 and 0.72."
-    " Our zeta_0 matches, so theta_T is 0.073.  The 80 kt theta_c, phi_A and beta_s are off in"
-    " the hover pattern (not explained).",
+    " Our zeta_0 matches, so theta_T is 0.073.",
     "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
     " 0.39), the hover heave mode and the w and u columns of the A_p rotor rows (frozen: within"
     " 6 %; eliminated: up to 42 % off) are only reproduced with the inflow (lambda_0 and"

@@ -71,9 +71,9 @@ def test_80kt_trim_against_eq25(params):
     assert paper["theta_T"] / eq25_trim("hover")["theta_T"] < 0.9 * (
         paper["zeta_0"] / eq25_trim("hover")["zeta_0"]
     )  # data pin: the printed ratios disagree
-    # theta_c, phi_A and beta_s (ours 0.044, -0.028, 0.017; printed 0.024, -0.0035, -0.0005) are
-    # pinned but NOT explained; their pattern (bank and lateral flapping against a larger tail
-    # force) is that of the hover contradiction.
+    # theta_c, phi_A and beta_s (ours 0.044, -0.028, 0.017; printed 0.024, -0.0035, -0.0005):
+    # the hover contradiction again (test_b_theta_t_column): the printed lateral trim balances a
+    # tail force of ~0.4 kN, ours carries 2.8 kN.
     pinned = {"theta_T": 0.0733, "theta_c": 0.0436, "phi_A": -0.0283, "beta_s": 0.0171}
     for k, v in pinned.items():
         assert ours[k] == pytest.approx(v, abs=0.005), k
@@ -265,3 +265,24 @@ def test_paper_data_rejects_an_unknown_condition():
     for f in (appendix_a_rows, appendix_b):
         with pytest.raises(ModelError, match="no condition 'level_60kt'; valid: "):
             f("level_60kt")
+
+
+def test_b_theta_t_column_shows_the_papers_small_tail_gain(params):
+    """Pinned (contradiction, report): the appendix B_p tail-rotor column (v, p, r rows, below
+    the 1e-2 of test_b_against_appendix) is 0.17-0.20 of ours in every row, at 1 kt and 40 kt:
+    the paper's K_T is ~6.4-7.5 kN/rad, ours 37.8 kN/rad from the yaw balance.  That small gain
+    times the printed theta_T (0.7 kN in hover) is the side force its lateral trims balance; the
+    printed yaw balance needs ~3.4 kN."""
+    from heli_plant_node.linearize import linearize
+    from heli_plant_node.paper_data import appendix_b
+    from heli_plant_node.states import STATE_NAMES
+
+    for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
+        b = linearize(params, trim.trim(params, cond), inflow="frozen").nondimensional()[1]
+        bp = appendix_b(key)
+        for s in ("v", "p", "r"):
+            i = STATE_NAMES.index(s)
+            assert bp[i, 3] / b[i, 3] == pytest.approx(0.185, abs=0.025), (key, s)
+    k_t_paper = params.tail_thrust_gain * 0.17
+    assert k_t_paper * eq25_trim("hover")["theta_T"] < 1000.0  # N: the small side force
+    assert params.tail_thrust_gain * eq25_trim("hover")["theta_T"] > 3000.0  # yaw balance

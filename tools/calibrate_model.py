@@ -178,13 +178,13 @@ B_ROWS = ((12, 1), (14, 2), (20, 1), (22, 2), (28, 1), (30, 2), (36, 1), (38, 2)
 
 #: stage 1: blade structure, fitted to the appendix B_p (hover) and A_p rows (40 kt)
 BLADE_FIT = {
-    "segment_fraction_1": (0.1, 0.6),
+    "segment_fraction_1": (0.1, 0.6),  # each segment 10-60 % of the blade (three segments)
     "segment_fraction_2": (0.1, 0.6),
-    "hinge_offset": (0.0, 0.6),
-    "bend_spring_1": (2e4, 2e6),
+    "hinge_offset": (0.0, 0.6),  # e/R <= 0.08; model_data.md about 0.033-0.038 R
+    "bend_spring_1": (2e4, 2e6),  # as bend_spring_2 in FIT (1e5 gave bending modes 2.5-8.3/rev)
     "bend_damper_1": (0.0, 1e4),
-    "lag_damper": (0.0, 2e4),
-    "drag_rise": (0.0, 1.0),
+    "lag_damper": (0.0, 2e4),  # up to ~100 % of critical for the lag mode
+    "drag_rise": (0.0, 1.0),  # model_data.md: 0.2-0.4 fits c_d = delta0 + delta2 alpha^2
 }
 
 

@@ -479,8 +479,7 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
         if not exact:  # hinge reactions: flap about -e_t, lag about -a = -E [-sin b, 0, cos b]
             m_fl = prm[12] * q[b, 0]
             m_lg = prm[13] * q[b, 1] + prm[14] * qd[b, 1]
-            cb1, sb1 = math.cos(q[b, 0]), math.sin(q[b, 0])
-            for i in range(3):
+            for i in range(3):  # cb1, sb1: the root flap angle of this blade, above
                 a_i = -E[b, i, 0] * sb1 + E[b, i, 2] * cb1
                 F[3 + i] -= E[b, i, 1] * m_fl + a_i * m_lg
     # fuselage rigid body at c: Gc = [I, -[c x]]

@@ -128,6 +128,17 @@ def spin_until(
     wait_for(predicate, timeout, what, proc, pause=lambda: executor.spin_once(timeout_sec=0.05))
 
 
+@contextlib.contextmanager
+def reaped(proc: subprocess.Popen) -> Iterator[subprocess.Popen]:
+    """Run the body with ``proc``; if it is still alive afterwards (a failed wait), kill it."""
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
 def stop(proc: subprocess.Popen, timeout: float = 10.0) -> str:
     """SIGINT a child, wait, return its output (kill it if it hangs)."""
     if proc.poll() is None:

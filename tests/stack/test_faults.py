@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _stack import domain_args, joint_array, launcher_cmd, read_bag, wait_for
+from _stack import domain_args, joint_array, launcher_cmd, read_bag, reaped, wait_for
 
 pytest.importorskip("rclpy")
 pytest.importorskip("rosbags")
@@ -97,17 +97,13 @@ def test_killing_the_mpc_node_ends_the_launch_naming_it(
     out = tmp_path / "run"
     # lockstep (the plant then blocks waiting for the dead MPC), as fast as it goes
     proc = _start(out, ros_env, "--lockstep")
-    try:
+    with reaped(proc):
         wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
         pid = _pid(_started_line(proc), "heli_mpc")
         wait_for(lambda: (out / "bag").is_dir(), 10, "the bag directory")
         time.sleep(1.0)  # let it tick for a while
         os.kill(pid, signal.SIGKILL)
         rest, _ = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
     assert proc.returncode == 1, rest
     assert "node heli_mpc died (killed by SIGKILL)" in rest
     stats = json.loads((out / "plant_stats.json").read_text())
@@ -128,16 +124,12 @@ def test_sigint_to_the_launcher_leaves_a_complete_recording(
 ) -> None:
     out = tmp_path / "run"
     proc = _start(out, ros_env, "--rate", "5")  # a live run, 135 ticks per second
-    try:
+    with reaped(proc):
         wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
         wait_for(lambda: (out / "bag").is_dir(), 10, "the bag directory")
         time.sleep(1.0)  # let it tick for a while
         proc.send_signal(signal.SIGINT)
         rest, _ = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
     assert proc.returncode == 130, rest
     assert "interrupted by SIGINT" in rest
     summary = json.loads((out / "summary.json").read_text())
@@ -171,7 +163,7 @@ def test_a_recorder_paused_for_a_second_still_records_every_tick(
         ),
         env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
     )  # fmt: skip
-    try:
+    with reaped(proc):
         pid = _pid(_started_line(proc), "heli_recorder")
         wait_for(lambda: _running(out), 60, "the plant to start ticking", proc)
         os.kill(pid, signal.SIGSTOP)
@@ -180,10 +172,6 @@ def test_a_recorder_paused_for_a_second_still_records_every_tick(
         finally:
             os.kill(pid, signal.SIGCONT)
         rest, _ = proc.communicate(timeout=90)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
     assert proc.returncode == 0, rest
     stats = json.loads((out / "plant_stats.json").read_text())
     n = stats["ticks"]

@@ -19,7 +19,7 @@ appendix B_p and to the readable 40 kt appendix A_p rotor rows (config/paper/app
 with the inflow frozen as the paper's matrices imply.  Result for `paper` (the paper's segment
 equations, segment_outboard_loads = 0, and its inflow distribution, wake_skew_azimuthal = 0):
 segments of 0.334 / 0.335 / 0.331, no hinge offset, bend_spring_1 1.89e5 N m/rad, bend_damper_1
-697 N m s/rad, lag_damper 1306 N m s/rad, drag_rise 0.037 (0.055 before stage 2b's fuselage
+697 N m s/rad, lag_damper 1318 N m s/rad, drag_rise 0.028 (0.055 before stage 2b's fuselage
 crossflow drag changed the hover trim the lag rows depend on).  The same fit with the exact
 segment equations leaves the root-flap stiffness and damping 20-25 % off (cost 0.11 against
 0.0001 in a 3-segment hand model).
@@ -29,16 +29,19 @@ Pitt-Peters' lambda_c (r/R) cos(psi) the trim fit ends at cost 26.1, with the 80
 0.221 and a disc tilted 0.02 rad forward (printed 0.249 and level) and the 40 kt B_p lag
 diagonals 45 % low; with lambda_c r/R on every azimuth ("linearly distributed along the blade")
 it ends at 16.4 with both 80 kt values and the lag diagonals within tolerance (the 40 kt lag
-cross terms then go from +3 % to -13 %; -16 % after stage 2b).
+cross terms then go from +3 % to -13 %; -18 % after stage 2b).
 
 Stage 2b (`paper`; alone: --table1-only): the fuselage crossflow drag c_dp of eq. 12 and the fin
 area (TABLE1_FIT) fitted to Table 1 "our model" with the inflow frozen, Cauchy loss.  The fin:
 the paper's text lists no empennage, but its 40 kt A_p q row needs Padfield's tailplane (in the
 YAML unfitted; its incidence is a stage 2 value), and its 80 kt Dutch roll asks for more
-directional stiffness than Padfield's fin gives.  Result (2026-12-14; the default run from the
-YAML reproduces it): c_dp 0.947, fin area 3.35 m^2 (Padfield's fin 1.395), tailplane incidence
--0.065 rad; Table 1 frozen 5 of 10 (2 with c_dp 0.5 and no empennage), eq. 25 the same 7 misses.
-A run from c_dp 0.5 and no fin converges to this in three passes of stage 2b and stages 1-2.
+directional stiffness than Padfield's fin gives.  Result (2026-12-14, with the airframe carrying
+the published inertia, inertia_includes_rotor = 0; the default run from the YAML reproduces it):
+c_dp 1.2 and fin area 4.0 m^2, both on their upper bounds (TABLE1_FIT), tailplane incidence
+-0.072 rad; Table 1 frozen 4 of 10, cost 89 (with the inertia shared with the blades: c_dp 0.947,
+fin 3.35 m^2, 5 of 10, cost 228; 2 of 10 with c_dp 0.5 and no empennage); eq. 25 the same 7
+misses.  Switching the inertia and running the default three times converges (stage 2 cost
+15.38 -> 15.24).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).
@@ -444,10 +447,12 @@ def fit_joint(config: str, column: str, inflow: str, trims: bool, max_nfev: int)
     return fit, r0, fit.solve(max_nfev)
 
 
-#: stage 2b (`paper`): the two unpublished airframe values that move Table 1's modes and leave the
-#: trims alone: the fuselage crossflow drag of eq. 12 (yaw damping in the hover downwash; bounds
-#: about Hoerner's crossflow drag of bodies, 0.6-1.2, widened) and the fin area (directional
-#: stiffness and yaw damping in forward flight; Padfield's Puma fin is 1.395 m^2 at lift slope 4)
+#: stage 2b (`paper`): the two unpublished airframe values that move Table 1's modes (and the
+#: trims little): the fuselage crossflow drag of eq. 12 (yaw damping in the hover downwash; bounds
+#: about Hoerner's crossflow drag of bodies, 0.6-1.2 (a circular cylinder), widened below) and
+#: the fin area (directional stiffness and yaw damping in forward flight; Padfield's Puma fin is
+#: 1.395 m^2 at lift slope 4; the upper bound adds the tail rotor's response to sideslip that
+#: eq. 16 leaves out, 273 N s/m (`padfield`), as a fin: 2 k_v / (rho V a) = 2.7 m^2 at 80 kt)
 TABLE1_FIT = {"fuselage_cd_pressure": (0.1, 1.2), "fin_area": (0.5, 4.0)}
 
 

@@ -10,6 +10,7 @@ parameters:
   Iyy: {value: 33240.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Izz: {value: 25889.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Ixz: {value: 2226.0, unit: kg m^2, source: "model_data.md, grade A- (Padfield sign: I_13 = -Ixz)"}
+  inertia_includes_rotor: {value: 1.0, unit: "-", source: "assumed: Padfield's inertias are the whole aircraft's, so the fuselage part is the published value less the undeflected blades'"}
   gravity: {value: 9.81, unit: m/s^2, source: "standard"}
   air_density: {value: 1.225, unit: kg/m^3, source: "ISA sea level (assumed), model_data.md"}
   n_blades: {value: 4, unit: "-", source: "paper eq. 9, grade A"}

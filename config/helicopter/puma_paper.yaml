@@ -2,7 +2,8 @@
 # Helicopters" (inflow constant 15 pi/23, wake angle with (w + lambda_0), no shaft tilt), with
 # the equations its printed numbers show: the segment equations and inflow distribution of its
 # A_p and B_p, and a tailplane and fin, which its text does not list but its 40 kt A_p q row
-# needs (M_q, M_w: +16 % and +1 % with Padfield's tailplane, -67 % and -34 % without it).
+# needs (M_q, M_w: +9 % and -9 % with Padfield's tailplane, -65 % and -40 % without it), and an
+# airframe that carries the published inertia (its B_p tail-rotor column).
 # Grades are those of the project data notes (model_data.md): A printed in the paper or
 # confirmed by two sources, B one source, C commonly quoted from Padfield (2007) App. 4B,
 # D derived from other rows. SI units, angles in rad.
@@ -13,6 +14,7 @@ parameters:
   Iyy: {value: 33240.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Izz: {value: 25889.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Ixz: {value: 2226.0, unit: kg m^2, source: "model_data.md, grade A- (Padfield sign: I_13 = -Ixz)"}
+  inertia_includes_rotor: {value: 0.0, unit: "-", source: "the paper (inferred): its airframe carries the published inertia and the blades add theirs. The appendix B_p theta_T column (tail rotor only, no rotor in it) gives yaw per side force within 6 % of this (x_T 9.0 m) and 15 % off with the published inertia shared with the blades; the readable 40 kt A_p q row (M_q, lag-rate entry) and the direct roll rows of B_p agree with it better (tests/model/test_validation.py)"}
   gravity: {value: 9.81, unit: m/s^2, source: "standard"}
   air_density: {value: 1.225, unit: kg/m^3, source: "ISA sea level (assumed), model_data.md"}
   n_blades: {value: 4, unit: "-", source: "paper eq. 9, grade A"}
@@ -23,20 +25,20 @@ parameters:
   twist: {value: -0.14, unit: rad, source: "model_data.md, grade B/C (linear, eq. 6)"}
   hinge_offset: {value: 0.0, unit: "m", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
   flap_inertia: {value: 1280.0, unit: kg m^2, source: "model_data.md, grade A- (fixes uniform m)"}
-  segment_fraction_1: {value: 0.334165, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
-  segment_fraction_2: {value: 0.335046, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  segment_fraction_1: {value: 0.334124, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  segment_fraction_2: {value: 0.334814, unit: "-", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
   flap_spring: {value: 48149.0, unit: N m/rad, source: "model_data.md, grade A-"}
-  lag_spring: {value: 495902.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
-  lag_damper: {value: 1305.68, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
-  bend_spring_1: {value: 189374.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
-  bend_spring_2: {value: 191193.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
-  bend_damper_1: {value: 697.319, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  lag_spring: {value: 497204.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  lag_damper: {value: 1317.63, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  bend_spring_1: {value: 189303.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  bend_spring_2: {value: 193371.0, unit: "N m/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  bend_damper_1: {value: 696.878, unit: "N m s/rad", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
   bend_damper_2: {value: 500.0, unit: N m s/rad, source: "unpublished; initial guess"}
   segment_outboard_loads: {value: 0.0, unit: "-", source: "paper formulation, inferred: each segment row holds the moments of its own strips about its inner joint only; reproduces the readable 40 kt appendix A_p rows (config/paper/appendix_A_rows.yaml), which the exact equations (1) cannot (rotor.test_mask, tools/calibrate_model.py stage 1)"}
   profile_drag: {value: 0.008, unit: "-", source: "model_data.md delta_0, grade C"}
-  drag_rise: {value: 0.0364899, unit: "1/rad^2", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
+  drag_rise: {value: 0.0279778, unit: "1/rad^2", source: "calibrated: tools/calibrate_model.py stage 1, appendix B_p hover + A_p rows 40 kt, rms 0.032"}
   hub_height: {value: 2.157, unit: m, source: "model_data.md, grade C"}
-  hub_x: {value: 0.0686187, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  hub_x: {value: 0.0626477, unit: "m", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
   shaft_tilt: {value: 0.0, unit: rad, source: "model_data.md note 5: the paper's trims imply none"}
   wake_skew_gain: {value: 2.0488648, unit: "-", source: "paper eq. 10 as printed: 15 pi / 23"}
   wake_skew_w_sign: {value: 1.0, unit: "-", source: "paper eq. 10: chi = atan(u / (w + lambda_0))"}
@@ -45,20 +47,20 @@ parameters:
   fuselage_height: {value: 2.5, unit: m, source: "model_data.md 2.3-2.6, unpublished"}
   fuselage_nose_x: {value: 5.0, unit: m, source: "assumed: volume centroid of eq. 13 (0.357 l) at the cg"}
   fuselage_nose_z: {value: 0.0, unit: m, source: "assumed: reference line through the cg"}
-  fuselage_cd_friction: {value: 0.0341987, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
-  fuselage_cd_pressure: {value: 0.946658, unit: "-", source: "calibrated: tools/calibrate_model.py stage 2b, Table 1 'our model' (frozen inflow), Cauchy loss, 5 of 10 within tolerance"}
+  fuselage_cd_friction: {value: 0.0344583, unit: "-", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  fuselage_cd_pressure: {value: 1.2, unit: "-", source: "calibrated: tools/calibrate_model.py stage 2b, Table 1 'our model' (frozen inflow), Cauchy loss, 4 of 10 within tolerance"}
   fuselage_downwash_factor: {value: 1.0, unit: "-", source: "eq. 14-15: fuselage in the uniform downwash lambda_0 (download, physical sign)"}
   fuselage_lift_factor: {value: -1.0, unit: "-", source: "eq. 12 literal: V_1 = parallel component of the local air velocity"}
-  tail_thrust_gain: {value: 38301.3, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  tail_thrust_gain: {value: 38607.7, unit: "N/rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
   tail_arm: {value: 9.0, unit: m, source: "model_data.md, grade C"}
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}
   tail_thrust_velocity_gain: {value: 0.0, unit: "N s/m", source: "paper eq. 16: thrust K_T theta_T only (tail inflow ignored)"}
-  tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md (Padfield's Puma), grade B/C, not fitted: the paper's 40 kt A_p q row needs it (printed M_q -0.0079, M_w -0.016; with it -0.0092, -0.0162; without it -0.0026, -0.0106), although the paper's text lists no empennage"}
+  tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md (Padfield's Puma), grade B/C, not fitted: the paper's 40 kt A_p q row needs it (printed M_q -0.0079, M_w -0.016; with it -0.0086, -0.0145; without it -0.0028, -0.0096), although the paper's text lists no empennage"}
   tailplane_arm: {value: 8.9, unit: m, source: "model_data.md, grade B/C"}
   tailplane_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B/C"}
-  tailplane_incidence: {value: -0.0650404, unit: "rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
-  fin_area: {value: 3.34767, unit: "m^2", source: "calibrated: tools/calibrate_model.py stage 2b, Table 1 'our model' (frozen inflow), Cauchy loss, 5 of 10 within tolerance"}
+  tailplane_incidence: {value: -0.0718001, unit: "rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
+  fin_area: {value: 4.0, unit: "m^2", source: "calibrated: tools/calibrate_model.py stage 2b, Table 1 'our model' (frozen inflow), Cauchy loss, 4 of 10 within tolerance"}
   fin_arm: {value: 8.6, unit: m, source: "model_data.md, grade B"}
   fin_height: {value: 1.0, unit: m, source: "assumed: fin centre of pressure 1 m above the cg"}
   fin_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B"}

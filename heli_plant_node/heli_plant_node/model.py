@@ -65,7 +65,8 @@ N_Z = 6 + N_BLADES * N_DOF  # 22 generalised accelerations
 
 @dataclass(frozen=True)
 class MassProperties:
-    """Fuselage part of the aircraft so that fuselage + undeflected rotor = published data."""
+    """Fuselage part of the aircraft: mass and cg so that fuselage + undeflected rotor = published
+    data; inertia the same way, or the published inertia itself (params.inertia_includes_rotor)."""
 
     blade_mass: float
     fuselage_mass: float
@@ -88,7 +89,10 @@ def mass_properties(params: HelicopterParams) -> MassProperties:
     i_bl = np.einsum("p,pij->ij", dm, np.einsum("pk,pk->p", r, r)[:, None, None] * np.eye(3))
     i_bl -= np.einsum("p,pi,pj->ij", dm, r, r)
     c = -(dm[:, None] * r).sum(0) / m_f
-    i_fc = params.inertia_matrix - i_bl - m_f * (c @ c * np.eye(3) - np.outer(c, c))
+    # inertia_includes_rotor = 1: fuselage + undeflected blades = the published inertia about the
+    # aircraft cg; 0: the fuselage alone has it (about the aircraft cg) and the blades add theirs
+    i_fuselage_at_cg = params.inertia_matrix - (i_bl if params.inertia_includes_rotor else 0.0)
+    i_fc = i_fuselage_at_cg - m_f * (c @ c * np.eye(3) - np.outer(c, c))
     if np.linalg.eigvalsh(i_fc).min() <= 0:
         raise ConfigError("Ixx/Iyy/Izz: smaller than the blades' own inertia")
     return MassProperties(blade_mass, m_f, c, i_fc)

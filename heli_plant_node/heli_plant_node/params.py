@@ -29,6 +29,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "Iyy": ("pos", "kg m^2"),
     "Izz": ("pos", "kg m^2"),
     "Ixz": ("any", "kg m^2"),
+    "inertia_includes_rotor": ("any", "-"),  # 0 or 1, checked in __post_init__
     "gravity": ("pos", "m/s^2"),
     "air_density": ("pos", "kg/m^3"),
     "n_blades": ("pos", "-"),
@@ -99,6 +100,7 @@ class HelicopterParams:
     Iyy: float
     Izz: float
     Ixz: float
+    inertia_includes_rotor: float
     gravity: float
     air_density: float
     n_blades: int
@@ -184,6 +186,11 @@ class HelicopterParams:
             raise ConfigError(
                 "segment_outboard_loads: 1 (each segment row carries the loads of the segments"
                 " outboard of it, exact) or 0 (its own strips only, as the paper's A_p implies)"
+            )
+        if self.inertia_includes_rotor not in (0.0, 1.0):
+            raise ConfigError(
+                "inertia_includes_rotor: 1 (Ixx..Ixz are the aircraft's, rotor included) or 0"
+                " (they are the airframe's; the blades add to them)"
             )
         if self.wake_skew_azimuthal not in (0.0, 1.0):
             raise ConfigError(

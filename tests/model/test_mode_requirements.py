@@ -26,10 +26,11 @@ def frozen(params):
 
 
 def test_quasi_static_model_keeps_the_flight_modes(frozen):
-    """Residualising the 32 rotor states moves no flight mode by more than 8 % in hover and 12 %
-    at 80 kt (the roll subsidence, -2.76 -> -2.44): close, which is why the inverse problem
-    takes its modes from the full A instead."""
-    for key, tol in (("hover", 0.08), ("80", 0.13)):
+    """Residualising the 32 rotor states moves no flight mode by more than 11 % in hover (the
+    roll-pitch pair, -1.24+0.27i -> -1.16+0.17i) and 9 % at 80 kt (the roll subsidence,
+    -1.75 -> -1.60): close, but not close enough, which is why the inverse problem takes its
+    modes from the full A instead."""
+    for key, tol in (("hover", 0.12), ("80", 0.10)):
         lm = frozen[key]
         full = flight_eigenvalues(lm.A, lm.omega, lm.radius)
         ev = np.linalg.eigvals(quasi_static(lm.A))
@@ -57,7 +58,7 @@ def test_recovers_a_halved_roll_damping(frozen):
     moved[3, 3] -= 0.5 * quasi_static(lm.A)[3, 3]
     targets = [[z.real, z.imag] for z in flight_eigenvalues(moved, lm.omega, lm.radius)]
     res = required_derivatives(lm, targets, regularisation=0.05)
-    assert res.residual_rms_before > 1.0  # the targets are far from our modes ...
+    assert res.residual_rms_before > 0.8  # the targets are a tolerance away from our modes ...
     assert res.residual_rms_after < 0.05  # ... and met after the change
     lp = res.get("L_p")
     assert res.requirements[0] is lp and lp.ratio == pytest.approx(0.5, abs=0.05)

@@ -32,6 +32,9 @@ def test_configs_differ_where_documented():
     # the paper's own segment equations and inflow distribution (rotor.py, calibrate_model.py)
     assert (a.segment_outboard_loads, a.wake_skew_azimuthal) == (0.0, 0.0)
     assert (b.segment_outboard_loads, b.wake_skew_azimuthal) == (1.0, 1.0)
+    # `paper`'s airframe carries the published inertia (its B_p theta_T column), `padfield`'s
+    # shares it with the blades
+    assert (a.inertia_includes_rotor, b.inertia_includes_rotor) == (0.0, 1.0)
 
 
 def _write(tmp_path, mutate):
@@ -52,9 +55,10 @@ def _write(tmp_path, mutate):
         (lambda p: p["Ixx"].update(value=float("inf")), "Ixx"),
         (lambda p: p["radius"].update(value="big"), "radius"),
         (lambda p: p["radius"].update(unit="ft"), "radius"),
-        # the two formulation switches take 0 or 1 only, with a message that says what each is
+        # the formulation switches take 0 or 1 only, with a message that says what each is
         (lambda p: p["segment_outboard_loads"].update(value=-1.0), "segment_outboard_loads: 1"),
         (lambda p: p["wake_skew_azimuthal"].update(value=0.5), "wake_skew_azimuthal: 1"),
+        (lambda p: p["inertia_includes_rotor"].update(value=2.0), "inertia_includes_rotor: 1"),
         (lambda p: p.pop("wake_skew_azimuthal"), "wake_skew_azimuthal; add each as"),
     ],
 )

@@ -188,6 +188,30 @@ def test_bending_springs_deflect_outward_under_lift(params, hover):
     assert 0 < t2[9 + 24] - t2[9] < b3 - b0
 
 
+def test_airframe_inertia_with_and_without_the_rotor_in_the_published_value(params):
+    """inertia_includes_rotor = 1: fuselage + undeflected blades have the published inertia about
+    the aircraft cg; 0 (`paper`): the fuselage alone has it.  Mass and cg are shared either way.
+    Hand check of the blades' share: four uniform blades, hinge on the shaft at (x_hub, 0, -h),
+    (N/2) I_beta about x and y, N I_beta about z, plus the parallel-axis terms of their mass."""
+    geo = geometry(params)
+    mb = float(geo.dm.sum())
+    shares = {}
+    for flag in (0.0, 1.0):
+        mp = model.mass_properties(params.replace(inertia_includes_rotor=flag))
+        c = mp.fuselage_cg
+        shares[flag] = mp.fuselage_inertia + mp.fuselage_mass * (c @ c * np.eye(3) - np.outer(c, c))
+        assert mp.fuselage_mass == pytest.approx(params.mass - 4 * mb)
+    np.testing.assert_allclose(shares[0.0], params.inertia_matrix, atol=1e-6)
+    blades = params.inertia_matrix - shares[1.0]
+    assert params.hinge_offset == 0.0  # `paper`: strip radius = distance from the hinge
+    i_beta, h, x = params.flap_inertia, params.hub_height, params.hub_x
+    np.testing.assert_allclose(
+        np.diag(blades),
+        [2 * i_beta + 4 * mb * h**2, 2 * i_beta + 4 * mb * (h**2 + x**2), 4 * (i_beta + mb * x**2)],
+        rtol=1e-9,
+    )
+
+
 def _momentum_earth(params, x, psi):
     """Total linear momentum (fuselage + blade strips) in earth axes."""
     from heli_plant_node.rigid_body import body_to_earth

@@ -93,15 +93,16 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 
     With the inflow eliminated two entries are met (the hover yaw subsidence, the 80 kt Dutch
     roll); the paper's own linearisation froze the inflow (next test).  What holds: hover has two
-    unstable oscillations and stable real modes, and every 80 kt oscillation is stable, as in
-    Table 1; the 80 kt spiral mode is neutral (ours -0.0002 1/s; Table 1 -0.028).
+    unstable oscillations and stable real modes (here the roll and pitch subsidences couple into
+    a stable pair, -1.30 +- 0.32i), and every 80 kt oscillation is stable, as in Table 1; the
+    80 kt spiral mode is nearly neutral (ours -0.0011 1/s; Table 1 -0.028).
     """
     hover = {tuple(np.round(m["target"], 4)): m for m in modes["hover"]["vs_ours"]}
     m1, m2 = hover[(0.1753, 0.5816)], hover[(0.0779, 0.4357)]
     assert m1["ours"][0] > 0 and m1["ours"][1] > 0.3  # unstable oscillation
     assert m2["ours"][0] > 0 and m2["ours"][1] > 0.3  # unstable oscillation
     assert abs(m1["freq_error"]) < 0.1 and abs(m2["freq_error"]) < 0.2
-    assert hover[(-0.1514, 0.0)]["ok"]  # yaw subsidence: -0.150 against -0.151
+    assert hover[(-0.1514, 0.0)]["ok"]  # yaw subsidence: -0.143 against -0.151
     at80 = {tuple(np.round(m["target"], 4)): m for m in modes["level_80kt"]["vs_ours"]}
     assert at80[(-0.5294, 2.5879)]["ok"]  # Dutch roll
     eig80 = modes["level_80kt"]["flight_modes"]
@@ -114,33 +115,39 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 
     got = np.array(sorted((complex(*z) for z in modes["hover"]["flight_modes"]), key=key))
     want = np.array(
-        sorted([-2.146, -1.385, 0.020 + 0.580j, 0.136 + 0.492j, -0.328, -0.150], key=key)
+        sorted([-1.300 + 0.324j, 0.051 + 0.569j, 0.128 + 0.474j, -0.320, -0.143], key=key)
     )
     np.testing.assert_allclose(got, want, atol=0.03)
 
 
-def test_frozen_inflow_reproduces_five_table1_modes(modes):
-    """With the inflow frozen (as the paper's A_p and B_p imply) five of the ten Table 1 entries
-    are met: in hover the 1st mode (0.161 + 0.500i against 0.175 + 0.582i), the yaw subsidence
-    (-0.150 against -0.151; the fitted fuselage crossflow drag) and the heave subsidence (ours a
-    nearly real pair, -1.211 +- 0.028i, damping ratio 0.9997, against -1.154: with the inflow
-    eliminated it is -0.33, Padfield's -0.33); at 80 kt the Dutch roll (-0.535 + 2.679i against
-    -0.529 + 2.588i; the fitted fin) and the short-period-like mode (-1.072 + 2.028i against
-    -1.101 + 2.224i; the tailplane that the A_p q row needs).  Not met: hover 2nd and 5th, 80 kt
-    phugoid (+16 % in frequency), spiral (neutral) and roll subsidence (-2.8 against -1.07): see
-    the next test for what they ask."""
+def test_frozen_inflow_reproduces_four_table1_modes(modes):
+    """With the inflow frozen (as the paper's A_p and B_p imply) four of the ten Table 1 entries
+    are met: in hover the yaw subsidence (-0.142 against -0.151; the fitted fuselage crossflow
+    drag) and the heave subsidence (-1.204 against -1.154: with the inflow eliminated it is a
+    pair at -1.30 +- 0.32i, and Padfield's heave is -0.33); at 80 kt the Dutch roll (-0.544 +
+    2.585i against -0.529 + 2.588i; the fitted fin) and the short-period-like mode (-0.981 +
+    1.894i against -1.101 + 2.224i; the tailplane that the A_p q row needs).  Not met: the hover
+    1st (ours 0.040 + 0.567i, damping ratio 0.22 off), 2nd and 5th modes (-1.24 + 0.27i, +21 %),
+    the 80 kt phugoid (+17 % in frequency), spiral (nearly neutral) and roll subsidence (-1.75
+    against -1.07).  With the published inertia shared between airframe and blades
+    (inertia_includes_rotor = 1, the YAML before the B_p theta_T column said otherwise) five
+    were met, the hover 1st mode among them, but the fit residual was 2.5 x larger (roll
+    subsidence -2.8, hover 5th mode -2.19): see
+    test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia."""
     hover, at80 = (
         {tuple(np.round(m["target"], 4)): m for m in modes[k]["vs_ours_frozen_inflow"]}
         for k in ("hover", "level_80kt")
     )
-    for t in ((0.1753, 0.5816), (-0.1514, 0.0), (-1.154, 0.0)):
+    for t in ((-0.1514, 0.0), (-1.154, 0.0)):
         assert hover[t]["ok"], t
     for t in ((-0.5294, 2.5879), (-1.1014, 2.2242)):
         assert at80[t]["ok"], t
     heave = hover[(-1.154, 0.0)]
     assert heave["ours"][0] == pytest.approx(-1.154, rel=0.06) and abs(heave["ours"][1]) < 0.04
+    assert hover[(-0.9987, 0.3405)]["ours"] == pytest.approx([-1.242, 0.275], abs=0.03)
+    assert at80[(-1.0737, 0.0)]["ours"][0] == pytest.approx(-1.747, abs=0.05)
     ok = [m["ok"] for d in modes.values() for m in d["vs_ours_frozen_inflow"]]
-    assert sum(ok) == 5
+    assert sum(ok) == 4
 
 
 def test_a_real_table1_entry_is_met_by_a_real_eigenvalue_or_a_nearly_real_pair():
@@ -156,23 +163,25 @@ def test_a_real_table1_entry_is_met_by_a_real_eigenvalue_or_a_nearly_real_pair()
     assert not ModeMatch(complex(-0.1, 1.0), complex(0.0, 1.0)).as_dict()["ok"]
 
 
-def test_table1_asks_for_half_our_roll_damping(params, modes):
+def test_table1_asks_for_less_roll_damping(params, modes):
     """What Table 1 ("our model", inflow frozen) asks of our quasi-static derivatives.
 
     Hover: the column is met (residual < 0.05 of the tolerance) by changes led by the rotor's
-    roll and pitch damping, L_p and M_q to about half of ours (L_q 0.6, L_v a third), while Z_w,
-    M_u, N_v and N_r stay within 10 %.  The appendix A_p blade rows, which ours match in
-    their p and q columns within 10 % (a_comparison), fix the disc's response to p and q, so the
-    difference is in the hub moments that response makes.  Experiment (not adopted: the Puma's
-    hub is 2.16 m above the cg): with the hub 0.3 m above the cg our L_p and M_q roughly halve,
-    but so does the speed stability M_u, which the column leaves alone, and the hover modes are
-    then met no better; and the paper's own 40 kt A_p keeps the full lever for the in-plane hub
-    force: its pitch moment from the lag rate (q row, zeta_c_dot column) is -0.064, ours -0.074
-    at 2.16 m and -0.010 at 0.3 m.  So no single lever or stiffness change of ours gives what
-    the column asks.  80 kt: L_p a third of ours and no other primary derivative more than 25 %
-    off (with the tailplane and the fitted fin; without them the column also asked for 1.5-2.5 x
-    our N_v, N_r, M_w).  One reading of many (the inverse problem has 36 unknowns).  Pinned: the
-    ratios, with room for calibration changes."""
+    roll damping, L_p to about two thirds of ours (M_q 0.74, L_q 0.8, L_v a half), while Z_w,
+    N_v and N_r stay within 10 % and M_u within 20 %.  The appendix A_p blade rows, which ours
+    match in their p and q columns within 10 % (a_comparison), fix the disc's response to p and
+    q, so the difference is in the hub moments that response makes.  Experiment (not adopted:
+    the Puma's hub is 2.16 m above the cg): with the hub 0.3 m above the cg our L_p and M_q fall
+    to about 0.65, but the speed stability M_u falls too (0.75), which the column leaves alone;
+    and the paper's own 40 kt A_p keeps the full lever for the in-plane hub force: its pitch
+    moment from the lag rate (q row, zeta_c_dot column) is -0.064, ours -0.066 at 2.16 m and
+    -0.009 at 0.3 m.  So no single lever or stiffness change of ours gives what the column asks.
+    80 kt: L_p 0.56 of ours, M_w 1.4 x, and no other primary derivative more than 30 % off
+    (with the tailplane and the fitted fin; without them the column also asked for 1.5-2.5 x our
+    N_v, N_r, M_w).  With the published inertia shared between airframe and blades
+    (inertia_includes_rotor = 1) the column asked for L_p 0.48 and 0.31.  One reading of many
+    (the inverse problem has 36 unknowns).  Pinned: the ratios, with room for calibration
+    changes."""
     hover = modes["hover"]["table1_requirements"]
     at80 = modes["level_80kt"]["table1_requirements"]
     ratio = {
@@ -180,21 +189,23 @@ def test_table1_asks_for_half_our_roll_damping(params, modes):
         for key, req in (("hover", hover), ("80", at80))
     }
     assert hover["residual_rms_before"] > 1.0 and hover["residual_rms_after"] < 0.05
-    assert 0.4 < ratio["hover"]["L_p"] < 0.65
-    assert 0.4 < ratio["hover"]["M_q"] < 0.65
-    for name in ("Z_w", "N_v", "M_u", "N_r"):
+    assert 0.55 < ratio["hover"]["L_p"] < 0.8
+    assert 0.6 < ratio["hover"]["M_q"] < 0.85
+    for name in ("Z_w", "N_v", "N_r"):
         assert abs(ratio["hover"][name] - 1.0) < 0.1, name
+    assert abs(ratio["hover"]["M_u"] - 1.0) < 0.2
     assert at80["residual_rms_before"] > 2.0 and at80["residual_rms_after"] < 0.1
-    assert 0.2 < ratio["80"]["L_p"] < 0.45
-    for name in ("X_u", "Y_v", "Z_w", "M_q", "N_r", "L_v", "M_w", "N_v", "M_u"):
-        assert abs(ratio["80"][name] - 1.0) < 0.25, name
-    # the low-hub experiment: roll and pitch damping roughly halve, and the speed stability too
+    assert 0.45 < ratio["80"]["L_p"] < 0.7
+    assert 1.25 < ratio["80"]["M_w"] < 1.55
+    for name in ("X_u", "Y_v", "Z_w", "M_q", "N_r", "L_v", "N_v", "M_u"):
+        assert abs(ratio["80"][name] - 1.0) < 0.3, name
+    # the low-hub experiment: roll and pitch damping fall to ~0.65, and the speed stability too
     low = params.replace(hub_height=0.3)
     qs = [
         quasi_static(linearize(p, trim.trim(p, "hover"), inflow="frozen").A) for p in (params, low)
     ]
-    assert 0.45 < qs[1][3, 3] / qs[0][3, 3] < 0.7  # L_p
-    assert 0.45 < qs[1][4, 4] / qs[0][4, 4] < 0.7  # M_q
+    assert 0.5 < qs[1][3, 3] / qs[0][3, 3] < 0.75  # L_p
+    assert 0.5 < qs[1][4, 4] / qs[0][4, 4] < 0.75  # M_q
     assert qs[1][4, 0] / qs[0][4, 0] < 0.85  # M_u
     # ... while the printed A_p q row keeps the full lever for the lag (in-plane) forces
     lag_lever = {
@@ -257,11 +268,11 @@ def test_b_against_appendix(bcomp):
             assert abs(e["frozen_error"]) <= 0.05, e
             checked["lag"] += 1
         # Pinned: the lag cross terms (collective row from theta_s, sine row from theta_0) are
-        # 16-17 % below the paper's (with Pitt-Peters' cos(psi) they match, while the lag
+        # 18-19 % below the paper's (with Pitt-Peters' cos(psi) they match, while the lag
         # diagonals do not).  They follow the unprinted 40 kt trim (report: doubling hub_x moves
         # them to +0.2); fitting them with the trims costs the 80 kt theta_s.
         if e["state"].startswith("zeta") and not diag:
-            assert e["frozen_error"] == pytest.approx(-0.165, abs=0.02), e
+            assert e["frozen_error"] == pytest.approx(-0.185, abs=0.02), e
             checked["lag_cross"] += 1
         if e["state"][:5] in ("beta2", "beta3") and not diag:
             assert abs(e["frozen_error"]) <= 0.04, e
@@ -342,7 +353,7 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
 
 def test_papers_q_row_needs_the_tailplane(params):
     """The 40 kt A_p pitch-moment row (M_q -0.0079, M_w -0.016): with Padfield's tailplane
-    (unfitted) +16 % and +1 %; without the empennage -67 % and -34 % (the paper's text lists no
+    (unfitted) +9 % and -9 %; without the empennage -65 % and -40 % (the paper's text lists no
     empennage; report, 'Empennage')."""
 
     def q_row(p):
@@ -350,7 +361,7 @@ def test_papers_q_row_needs_the_tailplane(params):
         return {e["column"]: e for e in rows if e["state"] == "q"}
 
     with_tp = q_row(params)
-    assert abs(with_tp["w"]["error"]) < 0.05 and abs(with_tp["q"]["error"]) < 0.2
+    assert abs(with_tp["w"]["error"]) < 0.1 and abs(with_tp["q"]["error"]) < 0.1
     without = q_row(params.replace(tailplane_area=0.0, fin_area=0.0))
     assert without["q"]["error"] < -0.5 and without["w"]["error"] < -0.25
 
@@ -364,35 +375,55 @@ def test_paper_data_rejects_an_unknown_condition():
             f("level_60kt")
 
 
-def test_b_theta_t_column_shows_the_papers_small_tail_gain(params):
-    """Pinned (contradiction, report): the appendix B_p tail-rotor column (v, p, r rows, below
-    the 1e-2 of test_b_against_appendix) is 0.17-0.20 of ours in every row, at 1 kt and 40 kt:
-    the paper's K_T is ~6.4-7.5 kN/rad, ours 38.3 kN/rad from the yaw balance.  That small gain
-    times the printed theta_T (0.7 kN in hover) is the side force its lateral trims balance; the
-    printed yaw balance needs ~3.4 kN."""
+def test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia(params):
+    """The appendix B_p tail-rotor column (v, p, r rows, below the 1e-2 of test_b_against_appendix)
+    holds no rotor: side force K_T theta_T at the tail, rigid-body inertia.
+
+    Gain (pinned contradiction, report): the v row is 0.196 of ours at 1 kt and 40 kt, so the
+    paper's K_T is ~7.5 kN/rad, ours 38.6 kN/rad from the yaw balance.  That small gain times the
+    printed theta_T (0.7 kN in hover) is the side force its lateral trims balance; the printed yaw
+    balance needs ~3.4 kN.
+    Inertia (why `paper` has inertia_includes_rotor = 0): per unit side force the paper's yaw
+    acceleration is 1.06 x ours and its roll acceleration 1.12 x ours (tail arm 9.0 m, height
+    1.5 m), i.e. x_T 9.5 m and z_T 1.7 m.  With the published inertia shared between the
+    airframe and the blades (inertia_includes_rotor = 1: the airframe alone then has 0.80 of the
+    published Izz) the yaw ratio is 0.85: x_T 7.7 m, which would put the tail rotor (radius
+    1.56 m) inside the main rotor disc (7.5 m)."""
     from heli_plant_node.linearize import linearize
     from heli_plant_node.paper_data import appendix_b
     from heli_plant_node.states import STATE_NAMES
 
-    for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
-        b = linearize(params, trim.trim(params, cond), inflow="frozen").nondimensional()[1]
-        bp = appendix_b(key)
-        for s in ("v", "p", "r"):
-            i = STATE_NAMES.index(s)
-            assert bp[i, 3] / b[i, 3] == pytest.approx(0.185, abs=0.025), (key, s)
-    k_t_paper = params.tail_thrust_gain * 0.17
+    def column_ratios(p):
+        out = []
+        for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
+            b = linearize(p, trim.trim(p, cond), inflow="frozen").nondimensional()[1]
+            bp = appendix_b(key)
+            out.append({s: bp[STATE_NAMES.index(s), 3] / b[STATE_NAMES.index(s), 3] for s in "vpr"})
+        return out
+
+    assert params.inertia_includes_rotor == 0.0
+    for r in column_ratios(params):
+        assert r["v"] == pytest.approx(0.196, abs=0.01)
+        assert r["r"] / r["v"] == pytest.approx(1.0, abs=0.1)  # yaw per side force
+        assert r["p"] / r["v"] == pytest.approx(1.0, abs=0.15)  # roll per side force
+    for r in column_ratios(params.replace(inertia_includes_rotor=1.0)):
+        x_t = params.tail_arm * r["r"] / r["v"]
+        assert x_t < params.radius + 1.56  # the tail rotor would overlap the main rotor
+    k_t_paper = params.tail_thrust_gain * 0.196
     assert k_t_paper * eq25_trim("hover")["theta_T"] < 1000.0  # N: the small side force
     assert params.tail_thrust_gain * eq25_trim("hover")["theta_T"] > 3000.0  # yaw balance
 
 
-def test_b_airframe_rows_show_the_same_roll_moment_deficit_as_table1(params):
+def test_b_airframe_rows_show_a_rotor_moment_deficit_at_speed(params):
     """The appendix B_p airframe rows (below the issue's 1e-2 threshold, so not in the B check):
-    the paper's direct cyclic hub forces match ours (u/theta_c, v/theta_s within 15 %), but its
-    direct roll acceleration p/theta_s is 0.53 of ours in hover and 0.31 at 40 kt, and its pitch
-    acceleration q/theta_c 0.78 and 0.58: the same fractions that Table 1 asks of our roll
-    damping (L_p 0.48 in hover, 0.31 at 80 kt; test_table1_asks_for_half_our_roll_damping).  So
-    two printed sources say the paper's rotor moments on the airframe (per unit inertia) are a
-    half to a third of ours while its rotor forces are not."""
+    the paper's direct cyclic hub forces match ours (u/theta_c, v/theta_s within 15 %) at 1 kt
+    and 40 kt.  In hover its direct roll and pitch accelerations (p/theta_s 0.86, q/theta_c 0.88
+    of ours) follow from those forces at the hub lever, as ours do; at 40 kt they are 0.51 and
+    0.65 of ours, close to the 0.56 of our roll damping that Table 1 asks at 80 kt
+    (test_table1_asks_for_less_roll_damping).  So the paper's rotor moments on the airframe fall
+    behind its rotor forces with speed, which ours (hub force times lever) do not.  With the
+    published inertia shared between airframe and blades (inertia_includes_rotor = 1) the
+    ratios were 0.53 and 0.31 for p, 0.78 and 0.58 for q."""
     from heli_plant_node.paper_data import appendix_b
 
     ratio = {}
@@ -403,5 +434,5 @@ def test_b_airframe_rows_show_the_same_roll_moment_deficit_as_table1(params):
                       {"u_c": (0, 1), "v_s": (1, 2), "p_s": (3, 2), "q_c": (4, 1)}.items()}
     for key in ratio:
         assert abs(ratio[key]["u_c"] - 1.0) < 0.15 and abs(ratio[key]["v_s"] - 1.0) < 0.15, key
-    assert 0.4 < ratio["hover_1kt"]["p_s"] < 0.65 and 0.2 < ratio["level_40kt"]["p_s"] < 0.45
-    assert 0.6 < ratio["hover_1kt"]["q_c"] < 0.9 and 0.45 < ratio["level_40kt"]["q_c"] < 0.7
+    assert 0.75 < ratio["hover_1kt"]["p_s"] < 0.95 and 0.4 < ratio["level_40kt"]["p_s"] < 0.6
+    assert 0.75 < ratio["hover_1kt"]["q_c"] < 0.95 and 0.55 < ratio["level_40kt"]["q_c"] < 0.75

@@ -48,9 +48,11 @@ to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for 
 
 Stage 4 (--joint): every unpublished or C/D-graded value (JOINT_FIT, with physical bounds) fitted
 to eq. 25 and Table 1 at once; the paper's column is compared with frozen-inflow eigenvalues (see
-JointFit).  Result for `paper` (2026-12-14, `--joint --max-nfev 40`, 21 s, not written to the
-YAML): the cost falls from 244 to 107 with four values on a bound (hub height 1.8 m, tail arm
-9.5 m, tail height 1.0 m, bend_spring_2 ~2e6): what is left of Table 1 (the roll subsidence
+JointFit).  Result for `paper` (2026-12-14, `--joint --max-nfev 40`, not written to the YAML):
+from the stage 1-2b values (airframe carrying the published inertia) the cost goes from 105.05
+to 104.45 in 26 evaluations and no value moves by more than 1 %: a local minimum.  Before the
+inertia switch it fell from 244 to 107 with four values on a bound (hub height 1.8 m, tail arm
+9.5 m, tail height 1.0 m, bend_spring_2 ~2e6).  What is left of Table 1 (the roll subsidence
 above all, mode_requirements.py) asks for more than physical values give.  The YAML keeps
 stages 1, 2 and 2b.
 
@@ -366,8 +368,8 @@ class JointFit:
     """Stage 4: eq. 25 trims (Fit's tolerances) and a Table 1 column (ModeFit's scaling) at once.
 
     The paper's 'ours' column is compared with frozen-inflow eigenvalues: the paper's B_p (equal
-    collective and cyclic flap effectiveness) and its hover heave mode (-1.154, ours frozen -1.07,
-    eliminated -0.34) both say its linearisation held lambda_0 fixed.  Padfield's column is
+    collective and cyclic flap effectiveness) and its hover heave mode (-1.154, ours frozen -1.20,
+    eliminated -0.32) both say its linearisation held lambda_0 fixed.  Padfield's column is
     compared with the eliminated (quasi-steady) inflow, as in his derivatives (heave -0.326)."""
 
     def __init__(self, config: str, column: str, inflow: str, keys: dict, trims: bool) -> None:
@@ -460,7 +462,7 @@ def fit_table1(params, max_nfev: int):
     """Stage 2b: TABLE1_FIT fitted to Table 1 "our model" with the inflow frozen.
 
     A Cauchy loss (scipy least_squares, f_scale 1 = one tolerance) keeps the entries that no
-    value reaches (the 80 kt roll subsidence, 2.6 x Table 1's) from deciding the fit."""
+    value reaches (the 80 kt roll subsidence, 1.6 x Table 1's) from deciding the fit."""
     fit = JointFit("paper", "ours", "frozen", TABLE1_FIT, trims=False)
     fit.trim_fit.base = params
     sol = fit.solve(max_nfev, loss="cauchy", f_scale=1.0)

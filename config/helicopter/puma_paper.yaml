@@ -14,7 +14,7 @@ parameters:
   Iyy: {value: 33240.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Izz: {value: 25889.0, unit: kg m^2, source: "model_data.md, grade A-"}
   Ixz: {value: 2226.0, unit: kg m^2, source: "model_data.md, grade A- (Padfield sign: I_13 = -Ixz)"}
-  inertia_includes_rotor: {value: 0.0, unit: "-", source: "the paper (inferred): its airframe carries the published inertia and the blades add theirs. The appendix B_p theta_T column (tail rotor only, no rotor in it) gives yaw per side force within 6 % of this (x_T 9.0 m) and 15 % off with the published inertia shared with the blades; the readable 40 kt A_p q row (M_q, lag-rate entry) and the direct roll rows of B_p agree with it better (tests/model/test_validation.py)"}
+  inertia_includes_rotor: {value: 0.0, unit: "-", source: "the paper (inferred): its airframe carries the published inertia and the blades add theirs. Solved for the tail position, the appendix B_p theta_T column (a side force at the tail, rigid-body response) gives a 9.2 m arm and 1.6 m height with the published inertia as the airframe's (Puma about 9.0 m, 1.5-1.6 m), 7.4 m and 1.3 m if it included the blades; the readable 40 kt A_p q row and the B_p direct roll rows in hover agree (tests/model/test_validation.py)"}
   gravity: {value: 9.81, unit: m/s^2, source: "standard"}
   air_density: {value: 1.225, unit: kg/m^3, source: "ISA sea level (assumed), model_data.md"}
   n_blades: {value: 4, unit: "-", source: "paper eq. 9, grade A"}

@@ -9,7 +9,7 @@ Quasi-static derivatives (residualisation of the rotor, the usual reduction to a
 model, Padfield ch. 4.3): with the state split into airframe f (9) and rotor r (32),
 x_r' = A_rf x_f + A_rr x_r ~ 0 gives A_q = A_ff - A_fr A_rr^-1 A_rf, whose rows 0-5 hold
 X_u ... N_r (per unit mass and inertia, SI).  They are reported; the modes are not taken from
-A_q (it moves the 80 kt roll subsidence by 12 %) but from the full 41-state A with the same
+A_q (it moves the hover roll-pitch pair by 10 %) but from the full 41-state A with the same
 changes added to its rows 0-5, columns 0-5: a change there leaves A_fr A_rr^-1 A_rf alone, so it
 is the same change of A_q.
 

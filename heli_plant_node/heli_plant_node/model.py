@@ -4,7 +4,8 @@ Generalised speeds: body velocity V = (u, v, w), body rates omega = (p, q, r) an
 blade coordinates (4 blades x beta, zeta, beta2, beta3).  By Kane's method / virtual work every
 span point P contributes  G_P^T (F_aero,P - dm (G_P z' + a_rest,P))  with
 G_P = [I, -[r_P x], dr_P/dq] and z' = (V', omega', q''); with the fuselage as a rigid body of mass
-M_f at c (so that fuselage + undeflected blades have the published mass, cg and inertia) this gives
+M_f at c (fuselage + undeflected blades have the published mass and cg; the published inertia
+is the aircraft's or the airframe's alone, params.inertia_includes_rotor) this gives
 one linear system per evaluation
     M(x, psi) z' = F(x, u, psi)                (22 x 22)
 6 Newton-Euler rows (rotor aero and blade inertia reactions, fuselage, tail, gravity M g at the cg;
@@ -94,7 +95,10 @@ def mass_properties(params: HelicopterParams) -> MassProperties:
     i_fuselage_at_cg = params.inertia_matrix - (i_bl if params.inertia_includes_rotor else 0.0)
     i_fc = i_fuselage_at_cg - m_f * (c @ c * np.eye(3) - np.outer(c, c))
     if np.linalg.eigvalsh(i_fc).min() <= 0:
-        raise ConfigError("Ixx/Iyy/Izz: smaller than the blades' own inertia")
+        raise ConfigError(
+            "Ixx/Iyy/Izz/Ixz: the fuselage inertia would not be positive definite"
+            + (" (smaller than the blades' own inertia)" if params.inertia_includes_rotor else "")
+        )
     return MassProperties(blade_mass, m_f, c, i_fc)
 
 

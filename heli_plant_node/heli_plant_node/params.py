@@ -230,7 +230,11 @@ class HelicopterParams:
         return math.pi * self.radius**2
 
     def scaled(self, mass_scale: float) -> HelicopterParams:
-        """Mass and every inertia element times mass_scale (paper examples 3 and 5)."""
+        """Mass and every inertia element times mass_scale (paper examples 3 and 5).
+
+        The parameters are scaled, as the paper scales its data; the blades (flap_inertia) are not,
+        so with inertia_includes_rotor = 0 the airframe's inertia scales and the aircraft's total
+        by a little less (about 0.93 for 0.9 in roll)."""
         if not (math.isfinite(mass_scale) and mass_scale > 0):
             raise ConfigError(f"mass_scale: must be positive and finite, got {mass_scale}")
         return dataclasses.replace(

@@ -33,22 +33,25 @@ CONTRADICTIONS = (
     " cos(psi)).",
     "80 kt theta_T (0.0594): with no hinge offset and no tail-rotor inflow term, theta_T (yaw"
     " balance) and zeta_0 (the lag spring carries the torque) both follow the rotor torque, so"
-    " their 80 kt / hover ratios are equal in our model (0.79); the paper's are 0.62 and 0.72."
-    " Our zeta_0 matches, so theta_T is 0.073.",
+    " their 80 kt / hover ratios are equal in our model (0.77, 0.78); the paper's are 0.62 and"
+    " 0.72.  Our zeta_0 matches, so theta_T is 0.072.",
     "Appendix A_p and B_p: equal collective and cyclic root-flap effectiveness (0.391, 0.39,"
     " 0.39), the hover heave mode and the w and u columns of the A_p rotor rows (frozen: within"
     " 6 %; eliminated: up to 42 % off) are only reproduced with the inflow (lambda_0 and"
     " lambda_c) held at trim; our default eliminates the"
     " inflow (eq. 11), so A and B are reported both ways.",
-    "Airframe inertia (`paper`): the appendix B_p theta_T column holds no rotor (tail side force,"
-    " rigid body), and per unit side force its yaw acceleration is 1.06 x ours and its roll"
-    " acceleration 1.12 x ours when the airframe carries the published inertia and the blades add"
-    " theirs (params.inertia_includes_rotor = 0; tail arm 9.0 m, height 1.5 m).  With the"
-    " published inertia shared between airframe and blades (the airframe then has 0.80 of Izz,"
-    " 0.60 of Ixx) the yaw ratio is 0.85, a tail arm of 7.7 m, which would put the tail rotor"
-    " inside the main rotor disc.  The readable A_p q row agrees (M_q +9 % against +23 %) and so"
-    " do the B_p direct roll and pitch rows in hover (0.86 and 0.88 of ours against 0.53 and"
-    " 0.78).  `padfield` keeps the shared split.",
+    "Airframe inertia (`paper`): the appendix B_p theta_T column is a side force at the tail and"
+    " the rigid body's answer to it (the blades' inertial coupling is small).  Solved for the tail"
+    " position, its v, p, r entries give an arm of 9.2 m and a height of 1.6 m with the published"
+    " inertia as the airframe's (the Puma's are about 9.0 m and 1.5-1.6 m), but 7.4 m and 1.3 m"
+    " with the airframe's share of a published inertia that includes the blades (0.60 of Ixx,"
+    " 0.80 of Izz).  So the airframe carries the published inertia and the blades add theirs"
+    " (params.inertia_includes_rotor = 0): per unit side force the paper's yaw acceleration is"
+    " then 1.06 x ours, and 0.85 x with the shared split (the roll row, half of it the Ixz"
+    " coupling, does not decide: 1.12 x and 0.95 x).  The aircraft as a whole then has more than"
+    " the published inertia (Ixx +40 %, Iyy +12 %, Izz +20 %).  The readable A_p q row agrees"
+    " (M_q +9 % against +23 %) and so do the B_p direct roll and pitch rows in hover (0.86 and"
+    " 0.88 of ours against 0.53 and 0.78).  `padfield` keeps the shared split.",
     "Empennage (`paper`): the paper's text lists none, but its 40 kt A_p q row needs one: with"
     " Padfield's Puma tailplane (1.34 m^2, lift slope 4, 8.9 m aft; not fitted) M_q and M_w are"
     " +9 % and -9 % off the printed -0.0079 and -0.016; without it -65 % and -40 % (and with the"

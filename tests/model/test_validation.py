@@ -65,7 +65,7 @@ def test_80kt_trim_against_eq25(params):
     assert abs(ours["theta_A"] - ours["beta_c"]) < 0.005
     # Pinned (contradiction): theta_T.  With no hinge offset and no tail-rotor inflow term both
     # theta_T (yaw balance) and zeta_0 (the lag spring carries the torque) follow the rotor
-    # torque, so their 80 kt / hover ratios are equal in our model (0.79, 0.80); the paper's are
+    # torque, so their 80 kt / hover ratios are equal in our model (0.77, 0.78); the paper's are
     # 0.62 and 0.72, so no torque law reaches both.  Our zeta_0 matches the printed one.
     hover = _ours(params, "hover")
     assert ours["theta_T"] / hover["theta_T"] == pytest.approx(
@@ -74,10 +74,10 @@ def test_80kt_trim_against_eq25(params):
     assert paper["theta_T"] / eq25_trim("hover")["theta_T"] < 0.9 * (
         paper["zeta_0"] / eq25_trim("hover")["zeta_0"]
     )  # data pin: the printed ratios disagree
-    # theta_c, phi_A and beta_s (ours 0.044, -0.028, 0.017; printed 0.024, -0.0035, -0.0005):
+    # theta_c, phi_A and beta_s (ours 0.044, -0.029, 0.017; printed 0.024, -0.0035, -0.0005):
     # the hover contradiction again (test_b_theta_t_column): the printed lateral trim balances a
     # tail force of ~0.4 kN, ours carries 2.8 kN.
-    pinned = {"theta_T": 0.0733, "theta_c": 0.0436, "phi_A": -0.0283, "beta_s": 0.0171}
+    pinned = {"theta_T": 0.0719, "theta_c": 0.0443, "phi_A": -0.0285, "beta_s": 0.0169}
     for k, v in pinned.items():
         assert ours[k] == pytest.approx(v, abs=0.005), k
 
@@ -123,8 +123,8 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
 def test_frozen_inflow_reproduces_four_table1_modes(modes):
     """With the inflow frozen (as the paper's A_p and B_p imply) four of the ten Table 1 entries
     are met: in hover the yaw subsidence (-0.142 against -0.151; the fitted fuselage crossflow
-    drag) and the heave subsidence (-1.204 against -1.154: with the inflow eliminated it is a
-    pair at -1.30 +- 0.32i, and Padfield's heave is -0.33); at 80 kt the Dutch roll (-0.544 +
+    drag) and the heave subsidence (-1.204 against -1.154: with the inflow eliminated it is
+    -0.32, about Padfield's -0.33); at 80 kt the Dutch roll (-0.544 +
     2.585i against -0.529 + 2.588i; the fitted fin) and the short-period-like mode (-0.981 +
     1.894i against -1.101 + 2.224i; the tailplane that the A_p q row needs).  Not met: the hover
     1st (ours 0.040 + 0.567i, damping ratio 0.22 off), 2nd and 5th modes (-1.24 + 0.27i, +21 %),
@@ -361,7 +361,8 @@ def test_papers_q_row_needs_the_tailplane(params):
         return {e["column"]: e for e in rows if e["state"] == "q"}
 
     with_tp = q_row(params)
-    assert abs(with_tp["w"]["error"]) < 0.1 and abs(with_tp["q"]["error"]) < 0.1
+    assert with_tp["w"]["error"] == pytest.approx(-0.09, abs=0.03)
+    assert with_tp["q"]["error"] == pytest.approx(0.09, abs=0.05)
     without = q_row(params.replace(tailplane_area=0.0, fin_area=0.0))
     assert without["q"]["error"] < -0.5 and without["w"]["error"] < -0.25
 
@@ -376,39 +377,61 @@ def test_paper_data_rejects_an_unknown_condition():
 
 
 def test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia(params):
-    """The appendix B_p tail-rotor column (v, p, r rows, below the 1e-2 of test_b_against_appendix)
-    holds no rotor: side force K_T theta_T at the tail, rigid-body inertia.
+    """The appendix B_p tail-rotor column (v, p, r rows, below the 1e-2 of test_b_against_appendix):
+    a side force at the tail, and the rigid body's response to it (the blades' inertial coupling
+    is small: in our model it adds 8 % to the effective roll inertia and nothing in yaw).
 
     Gain (pinned contradiction, report): the v row is 0.196 of ours at 1 kt and 40 kt, so the
-    paper's K_T is ~7.5 kN/rad, ours 38.6 kN/rad from the yaw balance.  That small gain times the
+    paper's K_T is ~7.6 kN/rad, ours 38.6 kN/rad from the yaw balance.  That small gain times the
     printed theta_T (0.7 kN in hover) is the side force its lateral trims balance; the printed yaw
     balance needs ~3.4 kN.
-    Inertia (why `paper` has inertia_includes_rotor = 0): per unit side force the paper's yaw
-    acceleration is 1.06 x ours and its roll acceleration 1.12 x ours (tail arm 9.0 m, height
-    1.5 m), i.e. x_T 9.5 m and z_T 1.7 m.  With the published inertia shared between the
-    airframe and the blades (inertia_includes_rotor = 1: the airframe alone then has 0.80 of the
-    published Izz) the yaw ratio is 0.85: x_T 7.7 m, which would put the tail rotor (radius
-    1.56 m) inside the main rotor disc (7.5 m)."""
+    Inertia (why `paper` has inertia_includes_rotor = 0): solved for the tail position, the
+    printed v, p, r entries give a tail arm of 9.2 m and height 1.6 m with the published inertia
+    as the airframe's (the Puma's are about 9.0 m and 1.5-1.6 m), but 7.4 m and 1.3 m with the
+    airframe's share of a published inertia that includes the blades.  Our model says the same:
+    per unit side force the paper's yaw acceleration is 1.06 x ours with the published airframe
+    inertia and 0.85 x with the shared one.  The roll row does not decide (1.12 x and 0.95 x:
+    half of it is the Ixz coupling of the yaw acceleration)."""
     from heli_plant_node.linearize import linearize
+    from heli_plant_node.model import mass_properties
     from heli_plant_node.paper_data import appendix_b
     from heli_plant_node.states import STATE_NAMES
+
+    idx = [STATE_NAMES.index(s) for s in "vpr"]
+    # the printed column alone, as a rigid body: tail position for a given airframe inertia
+    bp = appendix_b("hover_1kt")[idx, 3]
+    side_force = params.mass * bp[0] * params.omega**2 * params.radius
+    pdot, rdot = bp[1:] * params.omega**2
+
+    def tail_position(inertia):
+        roll = inertia[0, 0] * pdot + inertia[0, 2] * rdot  # I_13 = -Ixz (Padfield sign)
+        yaw = inertia[2, 0] * pdot + inertia[2, 2] * rdot
+        return -yaw / side_force, roll / side_force  # x_T (aft), z_T (up)
+
+    x_t, z_t = tail_position(params.inertia_matrix)
+    assert x_t == pytest.approx(9.2, abs=0.1) and z_t == pytest.approx(1.57, abs=0.05)
+    mp = mass_properties(params.replace(inertia_includes_rotor=1.0))
+    c = mp.fuselage_cg
+    shared = mp.fuselage_inertia + mp.fuselage_mass * (c @ c * np.eye(3) - np.outer(c, c))
+    x_t, z_t = tail_position(shared)
+    assert x_t == pytest.approx(7.44, abs=0.1) and z_t == pytest.approx(1.27, abs=0.05)
 
     def column_ratios(p):
         out = []
         for key, cond in (("hover_1kt", "level:1kt"), ("level_40kt", "level:40kt")):
             b = linearize(p, trim.trim(p, cond), inflow="frozen").nondimensional()[1]
-            bp = appendix_b(key)
-            out.append({s: bp[STATE_NAMES.index(s), 3] / b[STATE_NAMES.index(s), 3] for s in "vpr"})
+            r = appendix_b(key)[idx, 3] / b[idx, 3]
+            out.append(dict(zip("vpr", r)))
         return out
 
     assert params.inertia_includes_rotor == 0.0
     for r in column_ratios(params):
         assert r["v"] == pytest.approx(0.196, abs=0.01)
-        assert r["r"] / r["v"] == pytest.approx(1.0, abs=0.1)  # yaw per side force
-        assert r["p"] / r["v"] == pytest.approx(1.0, abs=0.15)  # roll per side force
+        assert r["r"] / r["v"] == pytest.approx(1.06, abs=0.04)  # yaw per side force
+        assert r["p"] / r["v"] == pytest.approx(1.12, abs=0.04)  # roll per side force
     for r in column_ratios(params.replace(inertia_includes_rotor=1.0)):
-        x_t = params.tail_arm * r["r"] / r["v"]
-        assert x_t < params.radius + 1.56  # the tail rotor would overlap the main rotor
+        assert r["r"] / r["v"] == pytest.approx(0.85, abs=0.04)
+        assert r["p"] / r["v"] == pytest.approx(0.95, abs=0.04)
     k_t_paper = params.tail_thrust_gain * 0.196
     assert k_t_paper * eq25_trim("hover")["theta_T"] < 1000.0  # N: the small side force
     assert params.tail_thrust_gain * eq25_trim("hover")["theta_T"] > 3000.0  # yaw balance

@@ -38,10 +38,10 @@ YAML unfitted; its incidence is a stage 2 value), and its 80 kt Dutch roll asks 
 directional stiffness than Padfield's fin gives.  Result (2026-12-14, with the airframe carrying
 the published inertia, inertia_includes_rotor = 0; the default run from the YAML reproduces it):
 c_dp 1.2 and fin area 4.0 m^2, both on their upper bounds (TABLE1_FIT), tailplane incidence
--0.072 rad; Table 1 frozen 4 of 10, cost 89 (with the inertia shared with the blades: c_dp 0.947,
-fin 3.35 m^2, 5 of 10, cost 228; 2 of 10 with c_dp 0.5 and no empennage); eq. 25 the same 7
-misses.  Switching the inertia and running the default three times converges (stage 2 cost
-15.38 -> 15.24).
+-0.072 rad; Table 1 frozen 4 of 10, sum of squared scaled residuals 89 (with the inertia shared
+with the blades: c_dp 0.947, fin 3.35 m^2, 5 of 10, 228; 2 of 10 with c_dp 0.5 and no
+empennage); eq. 25 the same 7 misses.  Switching the inertia and running the default three
+times converges (stage 2 cost 15.38 -> 15.24).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).

@@ -131,7 +131,7 @@ def test_frozen_inflow_reproduces_four_table1_modes(modes):
     the 80 kt phugoid (+17 % in frequency), spiral (nearly neutral) and roll subsidence (-1.75
     against -1.07).  With the published inertia shared between airframe and blades
     (inertia_includes_rotor = 1, the YAML before the B_p theta_T column said otherwise) five
-    were met, the hover 1st mode among them, but the fit residual was 2.5 x larger (roll
+    were met, the hover 1st mode among them, but the sum of squared residuals was 2.5 x (roll
     subsidence -2.8, hover 5th mode -2.19): see
     test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia."""
     hover, at80 = (

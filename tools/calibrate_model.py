@@ -29,7 +29,8 @@ Pitt-Peters' lambda_c (r/R) cos(psi) the trim fit ends at cost 26.1, with the 80
 0.221 and a disc tilted 0.02 rad forward (printed 0.249 and level) and the 40 kt B_p lag
 diagonals 45 % low; with lambda_c r/R on every azimuth ("linearly distributed along the blade")
 it ends at 16.4 with both 80 kt values and the lag diagonals within tolerance (the 40 kt lag
-cross terms then go from +3 % to -13 %; -18 % after stage 2b).
+cross terms then go from +3 % to -13 %; -18 % after stage 2b, and +4 / +5 % with the tailplane
+in the rotor downwash, tail.wake_immersion).
 
 Stage 2b (`paper`; alone: --table1-only): the fuselage crossflow drag c_dp of eq. 12 and the fin
 area (TABLE1_FIT) fitted to Table 1 "our model" with the inflow frozen, Cauchy loss.  The fin:
@@ -38,10 +39,11 @@ YAML unfitted; its incidence is a stage 2 value), and its 80 kt Dutch roll asks 
 directional stiffness than Padfield's fin gives.  Result (2026-12-14, with the airframe carrying
 the published inertia, inertia_includes_rotor = 0; the default run from the YAML reproduces it):
 c_dp 1.2 and fin area 4.0 m^2, both on their upper bounds (TABLE1_FIT), tailplane incidence
--0.072 rad; Table 1 frozen 4 of 10, sum of squared scaled residuals 89 (with the inertia shared
-with the blades: c_dp 0.947, fin 3.35 m^2, 5 of 10, 228; 2 of 10 with c_dp 0.5 and no
-empennage); eq. 25 the same 7 misses.  Switching the inertia and running the default three
-times converges (stage 2 cost 15.38 -> 15.24).
++0.005 rad with the tailplane in the rotor downwash (-0.072 rad in the free stream, with the same
+eq. 25 residuals); Table 1 frozen 5 of 10 (4 with the tailplane in the free stream), sum of
+squared scaled residuals 89 (with the inertia shared with the blades: c_dp 0.947, fin 3.35 m^2,
+5 of 10, 228; 2 of 10 with c_dp 0.5 and no empennage); eq. 25 the same 7 misses.  Each switch
+(inertia, tailplane downwash) followed by three default runs converges (stage 2 cost 15.23).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).

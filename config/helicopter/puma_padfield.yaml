@@ -56,6 +56,7 @@ parameters:
   tailplane_arm: {value: 8.9, unit: m, source: "model_data.md, grade B/C"}
   tailplane_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B/C"}
   tailplane_incidence: {value: 0.0, unit: rad, source: "assumed: no incidence (Padfield's data give none here)"}
+  tailplane_downwash_factor: {value: 0.0, unit: "-", source: "not modelled here: Padfield's own model immerses the tailplane in the wake by the wake skew; this configuration keeps the free-stream tailplane"}
   fin_area: {value: 1.395, unit: m^2, source: "model_data.md, grade B"}
   fin_arm: {value: 8.6, unit: m, source: "model_data.md, grade B"}
   fin_height: {value: 1.0, unit: m, source: "assumed: fin centre of pressure 1 m above the cg"}

@@ -57,7 +57,7 @@ _P_NAMES = (
     "tail_thrust_gain", "tail_hub_drag_area", "tailplane_area", "tailplane_arm",
     "tailplane_lift_slope", "fin_area", "fin_arm", "fin_height", "fin_lift_slope",
     "tail_thrust_velocity_gain", "segment_outboard_loads", "wake_skew_azimuthal",
-    "tailplane_incidence",
+    "tailplane_incidence", "tailplane_downwash_factor",
 )  # fmt: skip
 _I = {n: i for i, n in enumerate(_P_NAMES)}
 
@@ -559,7 +559,9 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
     if prm[25] > 0:
         xa = -prm[26]
         k0, k1, k2 = _cross(w[0], w[1], w[2], xa, 0.0, 0.0)
-        vx, vz = -(vel[0] + k0), -(vel[2] + k2)
+        den = vel[0] * vel[0] + (vel[2] + lam) * (vel[2] + lam)
+        imm = lam * vel[0] * vel[0] / den if den > 0.0 else 0.0  # tail.wake_immersion
+        vx, vz = -(vel[0] + k0), -(vel[2] + k2) + prm[36] * imm
         fz = 0.5 * rho * prm[25] * prm[27] * abs(vx) * (vz + vx * prm[35])
         mm0, mm1_, mm2_ = _cross(xa, 0.0, 0.0, 0.0, 0.0, fz)
         F[2] += fz

@@ -298,7 +298,7 @@ def _assemble(
     f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_n)
     F[:, 0:3] += f_fus
     F[:, 3:6] += m_fus
-    f_t, m_t = tail_loads(params, vel, w_b, Un[:, 3])
+    f_t, m_t = tail_loads(params, vel, w_b, Un[:, 3], lam_n)
     F[:, 0:3] += f_t
     F[:, 3:6] += m_t
 

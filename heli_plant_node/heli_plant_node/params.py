@@ -75,6 +75,7 @@ _RULES: dict[str, tuple[str, str]] = {
     "tailplane_arm": ("nonneg", "m"),
     "tailplane_lift_slope": ("nonneg", "1/rad"),
     "tailplane_incidence": ("any", "rad"),
+    "tailplane_downwash_factor": ("nonneg", "-"),
     "fin_area": ("nonneg", "m^2"),
     "fin_arm": ("nonneg", "m"),
     "fin_height": ("any", "m"),
@@ -146,6 +147,7 @@ class HelicopterParams:
     tailplane_arm: float
     tailplane_lift_slope: float
     tailplane_incidence: float
+    tailplane_downwash_factor: float
     fin_area: float
     fin_arm: float
     fin_height: float

@@ -16,11 +16,17 @@ D = 1/2 rho |V_T| V_T S cd with V_T = -(V_A + omega x r_T) (eqs. 19-20).
 
 Empennage (Padfield 2007 Puma data, model_data.md; the paper's text lists none, but its 40 kt A_p
 q row needs the tailplane: config/helicopter/puma_paper.yaml): flat plates with linear lift in the
-local flow, no rotor wash or fuselage interference: tailplane normal force
+local flow, no fuselage interference: tailplane normal force
 Z = 1/2 rho S_tp a_tp |V_x| (V_z + V_x i_tp) at [-x_tp, 0, 0], with the incidence i_tp
 (leading edge up: lift up in forward flight, V_x < 0; the sign turns with the flow in rearward
-flight); fin side force Y = 1/2 rho S_fn a_fn |V_x| V_y at
-[-x_fn, 0, -h_fn] (V = local air velocity).
+flight) and the local air velocity V = -(V_A + omega x r_tp) + [0, 0, k_tp lambda_0 sin^2 chi]:
+the tailplane in the main rotor's uniform downwash, as the paper puts the fuselage in it (eqs.
+14-15), once the wake has skewed back onto it (wake_immersion: chi = atan(u / (w + lambda_0)),
+eq. 10's wake angle; in hover the tailplane, 8.9 m aft, lies outside the 7.5 m disc, and the
+factor keeps the download and its speed derivative zero there).  k_tp = tailplane_downwash_factor:
+0 no rotor wash (`padfield`), 1 the fuselage's uniform downwash (`paper`: with it the 40 kt B_p
+lag cross terms, which follow the 40 kt trim, are met; tests/model/test_validation.py).  Fin side
+force Y = 1/2 rho S_fn a_fn |V_x| V_y at [-x_fn, 0, -h_fn].
 """
 
 from __future__ import annotations
@@ -36,11 +42,12 @@ def tail_rotor_position(params: HelicopterParams) -> np.ndarray:
 
 
 def tail_loads(
-    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t
+    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t, lambda0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Force and moment about the cg of tail rotor, its hub drag and the empennage.
 
-    vel, omega: (3,) or per case (K, 3); theta_t scalar or (K,)."""
+    vel, omega: (3,) or per case (K, 3); theta_t and lambda0 (main rotor downwash, m/s, positive
+    down) scalar or (K,)."""
     rho = params.air_density
     vel, omega = np.asarray(vel, dtype=float), np.asarray(omega, dtype=float)
     shape = np.broadcast_shapes(vel.shape, omega.shape)
@@ -56,8 +63,10 @@ def tail_loads(
     if params.tailplane_area > 0:
         r_tp = np.array([-params.tailplane_arm, 0.0, 0.0])
         k = 0.5 * rho * params.tailplane_area * params.tailplane_lift_slope
+        wash = params.tailplane_downwash_factor * wake_immersion(vel, lambda0)
         force, moment = _add_surface(
-            force, moment, vel, omega, r_tp, k, axis=2, incidence=params.tailplane_incidence
+            force, moment, vel, omega, r_tp, k, axis=2, incidence=params.tailplane_incidence,
+            wash=wash,
         )
     if params.fin_area > 0:
         r_fn = np.array([-params.fin_arm, 0.0, -params.fin_height])
@@ -66,11 +75,24 @@ def tail_loads(
     return force, moment
 
 
+def wake_immersion(vel: np.ndarray, lambda0) -> np.ndarray:
+    """lambda_0 sin^2 chi, chi = atan(u / (w + lambda_0)) the wake angle of eq. 10: the downwash the
+    tailplane meets (0 in hover, where it lies outside the disc; lambda_0 once the wake has
+    skewed back onto it)."""
+    lam = np.asarray(lambda0, dtype=float)
+    u2 = np.asarray(vel, dtype=float)[..., 0] ** 2
+    den = u2 + (np.asarray(vel, dtype=float)[..., 2] + lam) ** 2
+    return lam * np.divide(u2, den, out=np.zeros(np.broadcast_shapes(u2.shape, lam.shape)),
+                           where=den > 0)
+
+
 def _add_surface(
-    force, moment, vel, omega, r, k, axis: int, incidence: float = 0.0
+    force, moment, vel, omega, r, k, axis: int, incidence: float = 0.0, wash=0.0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Flat plate at r with normal along body `axis`: k |V_x| (V_axis + V_x i) (docstring)."""
+    """Flat plate at r with normal along body `axis`: k |V_x| (V_axis + V_x i) (docstring);
+    wash: downwards air velocity added to the local flow (m/s, scalar or (K,))."""
     v = -(vel + cross(omega, r))
+    v = v + np.multiply.outer(wash, np.array([0.0, 0.0, 1.0]))
     f = np.zeros(np.broadcast_shapes(vel.shape, omega.shape))
     vx = v[..., 0]  # < 0 with the air from ahead
     f[..., axis] = k * np.abs(vx) * (v[..., axis] + vx * incidence)

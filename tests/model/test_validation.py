@@ -14,7 +14,13 @@ from heli_plant_node.mode_matching import ModeMatch
 from heli_plant_node.mode_requirements import quasi_static
 from heli_plant_node.paper_data import eq25_trim
 from heli_plant_node.params import load_helicopter
-from heli_plant_node.validation import a_comparison, b_comparison, mode_comparison
+from heli_plant_node.validation import (
+    ANGLE_KEYS,
+    a_comparison,
+    b_comparison,
+    mode_comparison,
+    trim_comparison,
+)
 
 from heli_plant_node import trim
 
@@ -120,34 +126,34 @@ def test_flight_modes_qualitatively_as_in_table1(modes):
     np.testing.assert_allclose(got, want, atol=0.03)
 
 
-def test_frozen_inflow_reproduces_four_table1_modes(modes):
-    """With the inflow frozen (as the paper's A_p and B_p imply) four of the ten Table 1 entries
+def test_frozen_inflow_reproduces_five_table1_modes(modes):
+    """With the inflow frozen (as the paper's A_p and B_p imply) five of the ten Table 1 entries
     are met: in hover the yaw subsidence (-0.142 against -0.151; the fitted fuselage crossflow
     drag) and the heave subsidence (-1.204 against -1.154: with the inflow eliminated it is
-    -0.32, about Padfield's -0.33); at 80 kt the Dutch roll (-0.544 +
-    2.585i against -0.529 + 2.588i; the fitted fin) and the short-period-like mode (-0.981 +
-    1.894i against -1.101 + 2.224i; the tailplane that the A_p q row needs).  Not met: the hover
-    1st (ours 0.040 + 0.567i, damping ratio 0.22 off), 2nd and 5th modes (-1.24 + 0.27i, +21 %),
-    the 80 kt phugoid (+17 % in frequency), spiral (nearly neutral) and roll subsidence (-1.75
-    against -1.07).  With the published inertia shared between airframe and blades
-    (inertia_includes_rotor = 1, the YAML before the B_p theta_T column said otherwise) five
-    were met, the hover 1st mode among them, but the sum of squared residuals was 2.5 x (roll
-    subsidence -2.8, hover 5th mode -2.19): see
-    test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia."""
+    -0.32, about Padfield's -0.33); at 80 kt the Dutch roll (-0.544 + 2.585i against -0.529 +
+    2.588i; the fitted fin), the phugoid (-0.019 + 0.167i against -0.017 + 0.157i) and the
+    short-period-like mode (-0.982 + 1.903i against -1.101 + 2.224i; the tailplane that the A_p q
+    row needs).  Not met: the hover 1st (ours 0.040 + 0.567i, damping ratio 0.22 off), 2nd and
+    5th modes (-1.24 + 0.27i, +21 %), the 80 kt spiral (nearly neutral) and roll subsidence
+    (-1.75 against -1.07).  The airframe inertia (inertia_includes_rotor = 0,
+    test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia) cost the hover 1st mode and
+    took the sum of squared residuals from 228 to 89 (roll subsidence -2.8 before, hover 5th mode
+    -2.19); the tailplane in the downwash (test_the_40kt_lag_cross_terms_need_the_tailplane_in_
+    the_downwash) brought the 80 kt phugoid in (+17 % before)."""
     hover, at80 = (
         {tuple(np.round(m["target"], 4)): m for m in modes[k]["vs_ours_frozen_inflow"]}
         for k in ("hover", "level_80kt")
     )
     for t in ((-0.1514, 0.0), (-1.154, 0.0)):
         assert hover[t]["ok"], t
-    for t in ((-0.5294, 2.5879), (-1.1014, 2.2242)):
+    for t in ((-0.5294, 2.5879), (-0.0166, 0.1572), (-1.1014, 2.2242)):
         assert at80[t]["ok"], t
     heave = hover[(-1.154, 0.0)]
     assert heave["ours"][0] == pytest.approx(-1.154, rel=0.06) and abs(heave["ours"][1]) < 0.04
     assert hover[(-0.9987, 0.3405)]["ours"] == pytest.approx([-1.242, 0.275], abs=0.03)
     assert at80[(-1.0737, 0.0)]["ours"][0] == pytest.approx(-1.747, abs=0.05)
     ok = [m["ok"] for d in modes.values() for m in d["vs_ours_frozen_inflow"]]
-    assert sum(ok) == 4
+    assert sum(ok) == 5
 
 
 def test_a_real_table1_entry_is_met_by_a_real_eigenvalue_or_a_nearly_real_pair():
@@ -250,9 +256,9 @@ def test_b_against_appendix(bcomp):
             assert abs(e["eliminated_error"]) <= 0.03, e
     root = next(e for e in hover if e["state"] == "beta_0_dot" and e["input"] == 0)
     assert abs(root["eliminated"]) < 0.1
-    # 40 kt: every entry within 10 % but the two lag cross terms (pinned below); the lag rows
-    # match only with the paper's inflow distribution (params.wake_skew_azimuthal = 0: with
-    # Pitt-Peters' cos(psi) they are -45 %).
+    # 40 kt: every entry within 10 %; the lag rows match only with the paper's inflow
+    # distribution (params.wake_skew_azimuthal = 0: with Pitt-Peters' cos(psi) they are -45 %),
+    # the lag cross terms only with the tailplane in the rotor downwash (next test).
     level = bcomp["level_40kt"]
     checked = {"diag": 0, "lag": 0, "lag_cross": 0, "bend_cross": 0, "root_cross": 0}
     for e in level:
@@ -267,12 +273,9 @@ def test_b_against_appendix(bcomp):
         if e["state"].startswith("zeta") and diag:
             assert abs(e["frozen_error"]) <= 0.05, e
             checked["lag"] += 1
-        # Pinned: the lag cross terms (collective row from theta_s, sine row from theta_0) are
-        # 18-19 % below the paper's (with Pitt-Peters' cos(psi) they match, while the lag
-        # diagonals do not).  They follow the unprinted 40 kt trim (report: doubling hub_x moves
-        # them to +0.2); fitting them with the trims costs the 80 kt theta_s.
+        # the lag cross terms (collective row from theta_s, sine row from theta_0): +4 and +5 %
         if e["state"].startswith("zeta") and not diag:
-            assert e["frozen_error"] == pytest.approx(-0.185, abs=0.02), e
+            assert abs(e["frozen_error"]) <= 0.1, e
             checked["lag_cross"] += 1
         if e["state"][:5] in ("beta2", "beta3") and not diag:
             assert abs(e["frozen_error"]) <= 0.04, e
@@ -282,6 +285,32 @@ def test_b_against_appendix(bcomp):
             checked["root_cross"] += 1
     assert checked == {"diag": 9, "lag": 3, "lag_cross": 2, "bend_cross": 4, "root_cross": 2}
     assert sum(checked.values()) == len(level)
+
+
+def test_the_40kt_lag_cross_terms_need_the_tailplane_in_the_downwash(params, bcomp):
+    """The 40 kt B_p lag cross terms follow the 40 kt trim, which the paper does not print: they
+    are the in-plane force change of the disc's longitudinal tilt (beta_c; +0.005 rad at 40 kt
+    moves them by +0.13).  Two models meet the printed hover and 80 kt trims alike (eq. 25, within
+    1e-3 rad of each other): the tailplane in the rotor downwash (tail.wake_immersion; fitted
+    incidence +0.005 rad) and the tailplane in the free stream (incidence -0.072 rad).  They part
+    at 40 kt, where the downwash on the tail is strongest against its dynamic pressure: with it
+    the cross terms are +4 and +5 % off, without it -18 and -19 %."""
+    with_wash = [
+        e for e in bcomp["level_40kt"] if e["state"] in ("zeta_0_dot", "zeta_s_dot") and (
+            (e["state"], e["input"]) in (("zeta_0_dot", 2), ("zeta_s_dot", 0)))
+    ]
+    assert len(with_wash) == 2 and all(abs(e["frozen_error"]) < 0.1 for e in with_wash)
+    free = params.replace(tailplane_downwash_factor=0.0, tailplane_incidence=-0.0718)
+    for key in ("hover", "level_80kt"):  # the same eq. 25 trims
+        a, b = (
+            {r["name"]: r["ours"] for r in trim_comparison(q)[key]["rows"]} for q in (params, free)
+        )
+        assert max(abs(a[n] - b[n]) for n in ANGLE_KEYS) < 1e-3, key
+    cross = {
+        (e["state"], e["input"]): e["frozen_error"] for e in b_comparison(free)["level_40kt"]
+    }
+    assert cross[("zeta_0_dot", 2)] == pytest.approx(-0.18, abs=0.02)
+    assert cross[("zeta_s_dot", 0)] == pytest.approx(-0.19, abs=0.02)
 
 
 def test_padfield_configuration_against_padfields_column():
@@ -353,16 +382,16 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
 
 def test_papers_q_row_needs_the_tailplane(params):
     """The 40 kt A_p pitch-moment row (M_q -0.0079, M_w -0.016): with Padfield's tailplane
-    (unfitted) +9 % and -9 %; without the empennage -65 % and -40 % (the paper's text lists no
-    empennage; report, 'Empennage')."""
+    (unfitted, in the rotor downwash) +8 % and -4 %; without the empennage -65 % and -40 % (the
+    paper's text lists no empennage; report, 'Empennage')."""
 
     def q_row(p):
         rows = a_comparison(p)["level_40kt"]
         return {e["column"]: e for e in rows if e["state"] == "q"}
 
     with_tp = q_row(params)
-    assert with_tp["w"]["error"] == pytest.approx(-0.09, abs=0.03)
-    assert with_tp["q"]["error"] == pytest.approx(0.09, abs=0.05)
+    assert with_tp["w"]["error"] == pytest.approx(-0.04, abs=0.03)
+    assert with_tp["q"]["error"] == pytest.approx(0.08, abs=0.04)
     without = q_row(params.replace(tailplane_area=0.0, fin_area=0.0))
     assert without["q"]["error"] < -0.5 and without["w"]["error"] < -0.25
 

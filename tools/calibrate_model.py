@@ -19,7 +19,7 @@ appendix B_p and to the readable 40 kt appendix A_p rotor rows (config/paper/app
 with the inflow frozen as the paper's matrices imply.  Result for `paper` (the paper's segment
 equations, segment_outboard_loads = 0, and its inflow distribution, wake_skew_azimuthal = 0):
 segments of 0.334 / 0.335 / 0.331, no hinge offset, bend_spring_1 1.89e5 N m/rad, bend_damper_1
-697 N m s/rad, lag_damper 1318 N m s/rad, drag_rise 0.028 (0.055 before stage 2b's fuselage
+697 N m s/rad, lag_damper 1294 N m s/rad, drag_rise 0.026 (0.055 before stage 2b's fuselage
 crossflow drag changed the hover trim the lag rows depend on).  The same fit with the exact
 segment equations leaves the root-flap stiffness and damping 20-25 % off (cost 0.11 against
 0.0001 in a 3-segment hand model).
@@ -29,7 +29,7 @@ Pitt-Peters' lambda_c (r/R) cos(psi) the trim fit ends at cost 26.1, with the 80
 0.221 and a disc tilted 0.02 rad forward (printed 0.249 and level) and the 40 kt B_p lag
 diagonals 45 % low; with lambda_c r/R on every azimuth ("linearly distributed along the blade")
 it ends at 16.4 with both 80 kt values and the lag diagonals within tolerance (the 40 kt lag
-cross terms then go from +3 % to -13 %; -18 % after stage 2b, and +4 / +5 % with the tailplane
+cross terms then go from +3 % to -13 %; -18 % after stage 2b, and +5 / +4 % with the tailplane
 in the rotor downwash, tail.wake_immersion).
 
 Stage 2b (`paper`; alone: --table1-only): the fuselage crossflow drag c_dp of eq. 12 and the fin

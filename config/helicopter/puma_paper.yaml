@@ -2,7 +2,7 @@
 # Helicopters" (inflow constant 15 pi/23, wake angle with (w + lambda_0), no shaft tilt), with
 # the equations its printed numbers show: the segment equations and inflow distribution of its
 # A_p and B_p, and a tailplane and fin, which its text does not list but its 40 kt A_p q row
-# needs (M_q, M_w: +9 % and -9 % with Padfield's tailplane, -65 % and -40 % without it), and an
+# needs (M_q, M_w: +8 % and -4 % with Padfield's tailplane, -65 % and -40 % without it), and an
 # airframe that carries the published inertia (its B_p tail-rotor column).
 # Grades are those of the project data notes (model_data.md): A printed in the paper or
 # confirmed by two sources, B one source, C commonly quoted from Padfield (2007) App. 4B,
@@ -56,11 +56,11 @@ parameters:
   tail_height: {value: 1.5, unit: m, source: "model_data.md, grade C"}
   tail_hub_drag_area: {value: 0.1, unit: m^2, source: "unpublished; Prouty order (S cd)"}
   tail_thrust_velocity_gain: {value: 0.0, unit: "N s/m", source: "paper eq. 16: thrust K_T theta_T only (tail inflow ignored)"}
-  tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md (Padfield's Puma), grade B/C, not fitted: the paper's 40 kt A_p q row needs it (printed M_q -0.0079, M_w -0.016; with it -0.0086, -0.0145; without it -0.0028, -0.0096), although the paper's text lists no empennage"}
+  tailplane_area: {value: 1.34, unit: m^2, source: "model_data.md (Padfield's Puma), grade B/C, not fitted: the paper's 40 kt A_p q row needs it (printed M_q -0.0079, M_w -0.016; with it -0.0085, -0.0154; without it -0.0028, -0.0096), although the paper's text lists no empennage"}
   tailplane_arm: {value: 8.9, unit: m, source: "model_data.md, grade B/C"}
   tailplane_lift_slope: {value: 4.0, unit: 1/rad, source: "model_data.md, grade B/C"}
   tailplane_incidence: {value: 0.00529222, unit: "rad", source: "calibrated: tools/calibrate_model.py, eq. 25 trims, rms scaled residual 0.90"}
-  tailplane_downwash_factor: {value: 1.0, unit: "-", source: "the paper (inferred): the tailplane in the uniform downwash lambda_0 as eqs. 14-15 put the fuselage in it, once the wake skews back onto it (lambda_0 sin^2 chi, tail.py). The printed hover and 80 kt trims are met as well without it (incidence -0.072 rad), but the 40 kt B_p lag cross terms, which follow the 40 kt trim, are then -18 % off; with it +4 and +5 % (0.5: -6 %, 2: +28 %; not fitted)"}
+  tailplane_downwash_factor: {value: 1.0, unit: "-", source: "the paper (inferred): the tailplane in the uniform downwash lambda_0 as eqs. 14-15 put the fuselage in it, once the wake skews back onto it (lambda_0 sin^2 chi, tail.py). The printed hover and 80 kt trims are met as well without it (incidence -0.072 rad), but the 40 kt B_p lag cross terms, which follow the 40 kt trim, are then -18 % off; with it +5 and +4 % (0.5: -6 %, 2: +28 %; not fitted, the factor is the fuselage's)"}
   fin_area: {value: 4.0, unit: "m^2", source: "calibrated: tools/calibrate_model.py stage 2b, Table 1 'our model' (frozen inflow), Cauchy loss, 5 of 10 within tolerance"}
   fin_arm: {value: 8.6, unit: m, source: "model_data.md, grade B"}
   fin_height: {value: 1.0, unit: m, source: "assumed: fin centre of pressure 1 m above the cg"}

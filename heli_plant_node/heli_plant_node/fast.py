@@ -365,8 +365,8 @@ def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, 
 
 
 @_njit
-def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1, T2,
-                   q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot):  # fmt: skip
+def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs, T, T1,
+                   T2, q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot):  # fmt: skip
     """Mass matrix, right-hand side and solve (model._assemble) at one azimuth into xdot;
     returns the status."""
     Om = prm[0]
@@ -559,8 +559,10 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
     if prm[25] > 0:
         xa = -prm[26]
         k0, k1, k2 = _cross(w[0], w[1], w[2], xa, 0.0, 0.0)
-        den = vel[0] * vel[0] + (vel[2] + lam) * (vel[2] + lam)
-        imm = lam * vel[0] * vel[0] / den if den > 0.0 else 0.0  # tail.wake_immersion
+        vs0 = vel[0] * c_bs[0, 0] + vel[1] * c_bs[1, 0] + vel[2] * c_bs[2, 0]
+        vs2 = vel[0] * c_bs[0, 2] + vel[1] * c_bs[1, 2] + vel[2] * c_bs[2, 2]
+        chi, _ = _skew(lam, vs0, vs2, prm)
+        imm = lam * math.sin(chi) ** 2 if chi > 0.0 else 0.0  # tail.wake_immersion
         vx, vz = -(vel[0] + k0), -(vel[2] + k2) + prm[36] * imm
         fz = 0.5 * rho * prm[25] * prm[27] * abs(vx) * (vz + vx * prm[35])
         mm0, mm1_, mm2_ = _cross(xa, 0.0, 0.0, 0.0, 0.0, fz)
@@ -635,8 +637,8 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
                                 f_rot.reshape((1, 4, 9, 3)))  # fmt: skip
     if status != 0:
         return lam, status
-    st = _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1, T2,
-                        q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot)  # fmt: skip
+    st = _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs, T, T1,
+                        T2, q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot)  # fmt: skip
     return lam, st
 
 
@@ -705,9 +707,9 @@ def averaged(x, u, az, lam_guess, lam_held, lamc_fix, xdot, prm, arm, seg, arcle
     one = np.empty(xdot.shape[0])
     xdot[:] = 0.0
     for k in range(n_az):
-        st = _accelerations(x, u, lam, one, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T[k],
-                            T1[k], T2[k], q_mb[k], qd_mb[k], q[k], qd[k], r[k], a_rest[k], gq[k],
-                            E[k], f_rot[k])  # fmt: skip
+        st = _accelerations(x, u, lam, one, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs,
+                            T[k], T1[k], T2[k], q_mb[k], qd_mb[k], q[k], qd[k], r[k], a_rest[k],
+                            gq[k], E[k], f_rot[k])  # fmt: skip
         if st != 0:
             return lam, lamc, st
         for i in range(xdot.shape[0]):

@@ -198,7 +198,8 @@ def evaluate(
     _, (aero, chi, lamc, thrust) = residual(lam, full=True)
     lam_n = np.repeat(lam, K) if average else lam
     xdot, rotor_force, rotor_moment = _assemble(
-        params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, hub_free_body
+        params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, chi,
+        hub_free_body,
     )
     if average:
         xdot = xdot.reshape(B, K, N_STATES).mean(axis=1)
@@ -213,7 +214,8 @@ def evaluate(
 
 
 def _assemble(
-    params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, hub_free_body=None
+    params, geo, Xn, Un, N, q, qd, q_mb, qd_mb, T, T1, T2, kin, aero, lam_n, chi_n,
+    hub_free_body=None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Mass matrix, right-hand side and solve for the N cases (module docstring)."""
     mp = mass_properties(params)
@@ -298,7 +300,7 @@ def _assemble(
     f_fus, m_fus = fuselage_loads(params, vel, w_b, lam_n)
     F[:, 0:3] += f_fus
     F[:, 3:6] += m_fus
-    f_t, m_t = tail_loads(params, vel, w_b, Un[:, 3], lam_n)
+    f_t, m_t = tail_loads(params, vel, w_b, Un[:, 3], lam_n, chi_n)
     F[:, 0:3] += f_t
     F[:, 3:6] += m_t
 

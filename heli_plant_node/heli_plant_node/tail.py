@@ -21,9 +21,10 @@ Z = 1/2 rho S_tp a_tp |V_x| (V_z + V_x i_tp) at [-x_tp, 0, 0], with the incidenc
 (leading edge up: lift up in forward flight, V_x < 0; the sign turns with the flow in rearward
 flight) and the local air velocity V = -(V_A + omega x r_tp) + [0, 0, k_tp lambda_0 sin^2 chi]:
 the tailplane in the main rotor's uniform downwash, as the paper puts the fuselage in it (eqs.
-14-15), once the wake has skewed back onto it (wake_immersion: chi = atan(u / (w + lambda_0)),
-eq. 10's wake angle; in hover the tailplane, 8.9 m aft, lies outside the 7.5 m disc, and the
-factor keeps the download and its speed derivative zero there).  k_tp = tailplane_downwash_factor:
+14-15), once the wake has skewed back onto it (wake_immersion, with chi the wake angle of eq.
+10 as inflow.wake_skew computes it; in hover the tailplane, 8.9 m aft, lies outside the 7.5 m
+disc, and sin^2 chi keeps the download and its speed derivative zero there; in rearward flight
+the wake skews forward, away from it).  k_tp = tailplane_downwash_factor:
 0 no rotor wash (`padfield`), 1 the fuselage's uniform downwash (`paper`: with it the 40 kt B_p
 lag cross terms, which follow the 40 kt trim, are met; tests/model/test_validation.py).  Fin side
 force Y = 1/2 rho S_fn a_fn |V_x| V_y at [-x_fn, 0, -h_fn].
@@ -42,12 +43,12 @@ def tail_rotor_position(params: HelicopterParams) -> np.ndarray:
 
 
 def tail_loads(
-    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t, lambda0
+    params: HelicopterParams, vel: np.ndarray, omega: np.ndarray, theta_t, lambda0, chi
 ) -> tuple[np.ndarray, np.ndarray]:
     """Force and moment about the cg of tail rotor, its hub drag and the empennage.
 
-    vel, omega: (3,) or per case (K, 3); theta_t and lambda0 (main rotor downwash, m/s, positive
-    down) scalar or (K,)."""
+    vel, omega: (3,) or per case (K, 3); theta_t, lambda0 (main rotor downwash, m/s, positive
+    down) and chi (its wake angle, eq. 10, inflow.wake_skew) scalar or (K,)."""
     rho = params.air_density
     vel, omega = np.asarray(vel, dtype=float), np.asarray(omega, dtype=float)
     shape = np.broadcast_shapes(vel.shape, omega.shape)
@@ -63,7 +64,7 @@ def tail_loads(
     if params.tailplane_area > 0:
         r_tp = np.array([-params.tailplane_arm, 0.0, 0.0])
         k = 0.5 * rho * params.tailplane_area * params.tailplane_lift_slope
-        wash = params.tailplane_downwash_factor * wake_immersion(vel, lambda0)
+        wash = params.tailplane_downwash_factor * wake_immersion(lambda0, chi)
         force, moment = _add_surface(
             force, moment, vel, omega, r_tp, k, axis=2, incidence=params.tailplane_incidence,
             wash=wash,
@@ -75,15 +76,13 @@ def tail_loads(
     return force, moment
 
 
-def wake_immersion(vel: np.ndarray, lambda0) -> np.ndarray:
-    """lambda_0 sin^2 chi, chi = atan(u / (w + lambda_0)) the wake angle of eq. 10: the downwash the
-    tailplane meets (0 in hover, where it lies outside the disc; lambda_0 once the wake has
-    skewed back onto it)."""
-    lam = np.asarray(lambda0, dtype=float)
-    u2 = np.asarray(vel, dtype=float)[..., 0] ** 2
-    den = u2 + (np.asarray(vel, dtype=float)[..., 2] + lam) ** 2
-    return lam * np.divide(u2, den, out=np.zeros(np.broadcast_shapes(u2.shape, lam.shape)),
-                           where=den > 0)
+def wake_immersion(lambda0, chi) -> np.ndarray:
+    """The downwash the tailplane meets, lambda_0 sin^2 chi for chi > 0 (wake skewed back, eq. 10's
+    wake angle as inflow.wake_skew computes it) and 0 otherwise: none in hover, where the
+    tailplane lies outside the disc, or in rearward flight, where the wake skews forward; C1 in
+    chi at 0, so the hover derivatives have no kink."""
+    c = np.asarray(chi, dtype=float)
+    return np.asarray(lambda0, dtype=float) * np.where(c > 0.0, np.sin(c) ** 2, 0.0)
 
 
 def _add_surface(

@@ -84,7 +84,7 @@ def test_hover_thrust_balances_weight_and_fuselage_download(params, hover):
 
 
 def test_tail_rotor_direction_and_torque_balance(params, hover):
-    f, m = tail_loads(params, np.zeros(3), np.zeros(3), 0.1, 0.0)
+    f, m = tail_loads(params, np.zeros(3), np.zeros(3), 0.1, 0.0, 0.0)
     assert f[1] == pytest.approx(0.1 * params.tail_thrust_gain)  # +y, starboard (eq. 16)
     assert m[2] == pytest.approx(-params.tail_arm * f[1])  # nose left, against the rotor torque
     assert np.allclose(tail_rotor_position(params), [-params.tail_arm, 0, -params.tail_height])
@@ -93,7 +93,7 @@ def test_tail_rotor_direction_and_torque_balance(params, hover):
     x = hover.x_trim
     ev = model.evaluate(params, x, hover.u_trim, model.azimuths(params), average=True)
     q_rotor = ev.rotor_moment.mean(axis=0)[2]
-    f_t, m_t = tail_loads(params, x[0:3], x[3:6], hover.u_trim[3], ev.lambda0)
+    f_t, m_t = tail_loads(params, x[0:3], x[3:6], hover.u_trim[3], ev.lambda0, ev.chi)
     _, m_f = fuselage_loads(params, x[0:3], x[3:6], ev.lambda0)
     assert q_rotor > 2.0e4  # about 30 kN m for the Puma in hover
     assert q_rotor + m_t[2] + m_f[0, 2] == pytest.approx(0.0, abs=0.01 * q_rotor)
@@ -105,9 +105,9 @@ def test_tail_rotor_inflow_damps_yaw_and_gives_weathercock_stability():
     p = load_helicopter("padfield").replace(tail_hub_drag_area=0.0)
     k, x_t = p.tail_thrust_velocity_gain, p.tail_arm
     assert k > 0.0
-    _, m0 = tail_loads(p, np.zeros(3), np.zeros(3), 0.1, 0.0)
-    _, m_r = tail_loads(p, np.zeros(3), np.array([0.0, 0.0, 0.01]), 0.1, 0.0)
-    _, m_v = tail_loads(p, np.array([0.0, 1.0, 0.0]), np.zeros(3), 0.1, 0.0)
+    _, m0 = tail_loads(p, np.zeros(3), np.zeros(3), 0.1, 0.0, 0.0)
+    _, m_r = tail_loads(p, np.zeros(3), np.array([0.0, 0.0, 0.01]), 0.1, 0.0, 0.0)
+    _, m_v = tail_loads(p, np.array([0.0, 1.0, 0.0]), np.zeros(3), 0.1, 0.0, 0.0)
     assert (m_r[2] - m0[2]) / 0.01 == pytest.approx(-k * x_t**2)
     assert (m_v[2] - m0[2]) / 1.0 == pytest.approx(k * x_t)
     # the paper's eq. 16 has no such term
@@ -123,43 +123,55 @@ def test_tailplane_lift_incidence_and_pitch_damping(params):
     )
     k = 0.5 * p.air_density * p.tailplane_area * p.tailplane_lift_slope
     u, x = 40.0, p.tailplane_arm
-    f, m = tail_loads(p, np.array([u, 0.0, 0.0]), np.zeros(3), 0.0, 0.0)
+    f, m = tail_loads(p, np.array([u, 0.0, 0.0]), np.zeros(3), 0.0, 0.0, 0.0)
     assert f[2] == pytest.approx(-k * u**2 * 0.05) and f[2] < 0
     assert m[1] == pytest.approx(x * f[2]) and m[1] < 0
-    _, m_q = tail_loads(p, np.array([u, 0.0, 0.0]), np.array([0.0, 0.01, 0.0]), 0.0, 0.0)
+    _, m_q = tail_loads(p, np.array([u, 0.0, 0.0]), np.array([0.0, 0.01, 0.0]), 0.0, 0.0, 0.0)
     assert (m_q[1] - m[1]) / 0.01 == pytest.approx(-k * u * x**2)
     # rearward flight: the air meets the trailing edge, the incidence pushes the other way
-    f_back, _ = tail_loads(p, np.array([-u, 0.0, 0.0]), np.zeros(3), 0.0, 0.0)
+    f_back, _ = tail_loads(p, np.array([-u, 0.0, 0.0]), np.zeros(3), 0.0, 0.0, 0.0)
     assert f_back[2] == pytest.approx(k * u**2 * 0.05)
 
 
 def test_tailplane_in_the_rotor_downwash(params):
     """`paper`: the tailplane meets the main rotor's uniform downwash once the wake skews back onto
-    it (tail.wake_immersion: lambda_0 sin^2 chi, chi = atan(u / (w + lambda_0)), eq. 10's wake
-    angle).  At speed U the download is Z = k U lambda_0 sin^2 chi (positive z, down) with the
-    nose-up moment x_tp Z; in hover (chi ~ 0, the tailplane outside the disc) there is none, and
-    it does not grow with the first knots of speed (no kink in M_u at the hover point)."""
-    assert params.tailplane_downwash_factor == 1.0
+    it (tail.wake_immersion: lambda_0 sin^2 chi for chi > 0, chi = eq. 10's wake angle from
+    inflow.wake_skew).  At speed U the download is Z = k U lambda_0 sin^2 chi (positive z, down)
+    with the nose-up moment x_tp Z; none in hover (chi ~ 0, the tailplane outside the disc) and
+    no growth with the first knots of speed (no kink in M_u at the hover point); none in
+    rearward flight, where the wake skews forward."""
+    from heli_plant_node.inflow import wake_skew
+
+    assert params.tailplane_downwash_factor == 1.0 and params.shaft_tilt == 0.0
     p = params.replace(tail_hub_drag_area=0.0, fin_area=0.0, tailplane_incidence=0.0)
     k = 0.5 * p.air_density * p.tailplane_area * p.tailplane_lift_slope
-    u, lam, x = 20.0, 6.0, p.tailplane_arm
-    s2 = u**2 / (u**2 + lam**2)
-    f, m = tail_loads(p, np.array([u, 0.0, 0.0]), np.zeros(3), 0.0, lam)
-    assert f[2] == pytest.approx(k * u * lam * s2) and f[2] > 0
-    assert m[1] == pytest.approx(x * f[2]) and m[1] > 0  # r_tp x Z, r_tp = (-x_tp, 0, 0): nose up
-    # batched: one lambda_0 per case
-    fb, _ = tail_loads(p, np.array([[u, 0.0, 0.0]] * 2), np.zeros((2, 3)), 0.0, np.array([0, lam]))
-    np.testing.assert_allclose(fb[:, 2], [0.0, k * u * lam * s2])
-    # hover: no download, and its speed derivative at the hover point is negligible
+    x = p.tailplane_arm
+
+    def z_force(vel, lam):
+        vel = np.asarray(vel, dtype=float)
+        chi, _ = wake_skew(p, vel, np.asarray(lam, dtype=float))
+        return tail_loads(p, vel, np.zeros(vel.shape), 0.0, lam, chi)
+
+    # forward flight, level and descending (eq. 10: chi = atan(u / (w + lambda_0)))
+    for u, w, lam in ((20.0, 0.0, 6.0), (30.0, 2.0, 4.0), (30.0, -2.0, 4.0)):
+        s2 = u**2 / (u**2 + (w + lam) ** 2)
+        f, m = z_force([u, 0.0, w], lam)
+        assert f[2] == pytest.approx(k * u * (lam * s2 - w)) and f[2] > 0  # body w: -w at the tail
+        assert m[1] == pytest.approx(x * f[2]) and m[1] > 0  # r_tp x Z, r_tp = (-x_tp, 0, 0)
+    # batched: one lambda_0 and chi per case
+    fb, _ = z_force(np.array([[20.0, 0.0, 0.0]] * 2), np.array([3.0, 6.0]))
+    np.testing.assert_allclose(fb[:, 2], [k * 20 * 3 * 400 / 409, k * 20 * 6 * 400 / 436])
+    # hover: the download and its speed derivative at the hover point are negligible (the wash
+    # on its own, lambda_0 at every speed, would give dZ/du = k lambda_0 there)
     lam_h, u_h, du = 11.7, p.hover_speed, 1e-3
-    f0, _ = tail_loads(p, np.zeros(3), np.zeros(3), 0.0, lam_h)
-    assert f0[2] == 0.0
-    fp, _ = tail_loads(p, np.array([u_h + du, 0, 0]), np.zeros(3), 0.0, lam_h)
-    fm, _ = tail_loads(p, np.array([u_h - du, 0, 0]), np.zeros(3), 0.0, lam_h)
-    assert abs(fp[2] - fm[2]) / (2 * du) < 0.01 * k * lam_h  # the uniform wash: k lam_h
+    zp, zm = z_force([u_h + du, 0, 0], lam_h)[0][2], z_force([u_h - du, 0, 0], lam_h)[0][2]
+    assert abs(zp - zm) / (2 * du) < 0.01 * k * lam_h
+    assert z_force([u_h, 0, 0], lam_h)[0][2] < 1e-3 * k * u_h * lam_h
+    # rearward flight: no wash (the incidence is 0, so no force at all)
+    assert z_force([-10.0, 0.0, 0.0], 8.0)[0][2] == 0.0
     # without the factor the download is gone
-    f_no, _ = tail_loads(p.replace(tailplane_downwash_factor=0.0), np.array([u, 0, 0]), np.zeros(3),
-                         0.0, lam)
+    f_no, _ = tail_loads(p.replace(tailplane_downwash_factor=0.0), np.array([20.0, 0, 0]),
+                         np.zeros(3), 0.0, 6.0, 0.5)
     assert f_no[2] == 0.0
 
 

@@ -273,7 +273,7 @@ def test_b_against_appendix(bcomp):
         if e["state"].startswith("zeta") and diag:
             assert abs(e["frozen_error"]) <= 0.05, e
             checked["lag"] += 1
-        # the lag cross terms (collective row from theta_s, sine row from theta_0): +4 and +5 %
+        # the lag cross terms (collective row from theta_s, sine row from theta_0): +5 and +4 %
         if e["state"].startswith("zeta") and not diag:
             assert abs(e["frozen_error"]) <= 0.1, e
             checked["lag_cross"] += 1
@@ -293,8 +293,10 @@ def test_the_40kt_lag_cross_terms_need_the_tailplane_in_the_downwash(params, bco
     moves them by +0.13).  Two models meet the printed hover and 80 kt trims alike (eq. 25, within
     1e-3 rad of each other): the tailplane in the rotor downwash (tail.wake_immersion; fitted
     incidence +0.005 rad) and the tailplane in the free stream (incidence -0.072 rad).  They part
-    at 40 kt, where the downwash on the tail is strongest against its dynamic pressure: with it
-    the cross terms are +4 and +5 % off, without it -18 and -19 %."""
+    at 40 kt, where among the printed points the downwash angle at the tail is largest (0.27 rad;
+    80 kt 0.08, hover none): with it the cross terms are +5 and +4 % off, without it -18 and
+    -19 %.  Both entries measure one quantity (the 40 kt beta_c), and the factor (the fuselage's,
+    1) is not fitted to them; the 10 % band holds for about 0.4-1.2."""
     with_wash = [
         e for e in bcomp["level_40kt"] if e["state"] in ("zeta_0_dot", "zeta_s_dot") and (
             (e["state"], e["input"]) in (("zeta_0_dot", 2), ("zeta_s_dot", 0)))
@@ -383,7 +385,9 @@ def test_papers_segment_equations_reproduce_its_a_rows(params):
 def test_papers_q_row_needs_the_tailplane(params):
     """The 40 kt A_p pitch-moment row (M_q -0.0079, M_w -0.016): with Padfield's tailplane
     (unfitted, in the rotor downwash) +8 % and -4 %; without the empennage -65 % and -40 % (the
-    paper's text lists no empennage; report, 'Empennage')."""
+    paper's text lists no empennage; report, 'Empennage').  M_w depends on eq. 10's printed
+    w + lambda_0 in the tail's wake angle (lambda_0 - w would give -13 %); with the tailplane in
+    the free stream it is -9 %."""
 
     def q_row(p):
         rows = a_comparison(p)["level_40kt"]

@@ -42,8 +42,9 @@ c_dp 1.2 and fin area 4.0 m^2, both on their upper bounds (TABLE1_FIT), tailplan
 +0.005 rad with the tailplane in the rotor downwash (-0.072 rad in the free stream, with the same
 eq. 25 residuals); Table 1 frozen 5 of 10 (4 with the tailplane in the free stream), sum of
 squared scaled residuals 89 (with the inertia shared with the blades: c_dp 0.947, fin 3.35 m^2,
-5 of 10, 228; 2 of 10 with c_dp 0.5 and no empennage); eq. 25 the same 7 misses.  Each switch
-(inertia, tailplane downwash) followed by three default runs converges (stage 2 cost 15.23).
+5 of 10, 228; 1 of 10 with c_dp 0.5 and no empennage at the other values of today); eq. 25
+the same 7 misses.  Each switch (inertia, tailplane downwash) followed by three default runs
+converges (stage 2 cost 15.23).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).

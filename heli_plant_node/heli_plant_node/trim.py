@@ -205,7 +205,9 @@ def _newton(params, cond, z, max_iter=30):
     return z, n, it
 
 
-def _check_physical(params, cond, z) -> None:
+def _check_physical(params, cond, z, at=None) -> None:
+    """TrimError if the trimmed unknowns z (at the continuation point `at`, default cond) are
+    outside what the model represents."""
     bad = []
     if not 0.0 < z[0] < 0.6:
         bad.append(f"collective theta_0 = {z[0]:.3f} rad")
@@ -216,7 +218,10 @@ def _check_physical(params, cond, z) -> None:
     if np.any(np.abs(z[6:]) > 0.5):
         bad.append("blade angles beyond 0.5 rad")
     if bad:
-        raise TrimError(f"{cond.label()}: no physical trim ({'; '.join(bad)})")
+        where = ""
+        if at is not None and at != cond:
+            where = f" (continuation in speed stopped at {at.label()})"
+        raise TrimError(f"{cond.label()}: no physical trim{where}: {'; '.join(bad)}")
 
 
 _CACHE: dict = {}
@@ -272,7 +277,7 @@ def trim(params: HelicopterParams, condition: str | FlightCondition = "hover") -
                 f"(scaled residual {n:.2e} > {TOLERANCE:.0e}); the condition is outside what "
                 "this model can trim"
             )
-        _check_physical(params, cond, z)
+        _check_physical(params, cond, z, at=c)
         _POINTS[(params, c)] = z.copy()
     result = _result(params, cond, z, n, total)
     _CACHE[key] = result

@@ -53,7 +53,8 @@ def test_helical_turn_of_example_6(params):
 
 
 def test_untrimmable_condition_raises(params):
-    with pytest.raises(TrimError, match="250kt"):
+    stopped = r"250kt: no physical trim \(continuation in speed stopped at level:\d+kt\)"
+    with pytest.raises(TrimError, match=stopped):
         trim.trim(params, "level:250kt")
 
 

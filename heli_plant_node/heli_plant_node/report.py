@@ -218,7 +218,10 @@ def _summary_section(summary: dict | None) -> list[str]:
         lines.append(f"| appendix B_p {key} (inflow frozen) | {crit} | {frac(c)} |")
     for key, c in summary.get("A_rows_within_10pc", {}).items():
         lines.append(f"| readable appendix A_p rows {key} | within 10 % | {frac(c)} |")
-    see = "Misses and their reasons: 'Where the paper's numbers cannot all be met'."
+    see = (
+        "Misses and their reasons, and what the paper's numbers show about its model: 'Where the"
+        " paper's numbers cannot all be met'."
+    )
     return lines + ["", see, ""]
 
 
@@ -320,7 +323,7 @@ def write_report(result: dict, out: Path, pngs: list[Path]) -> Path:
         ]
         lines.append("")
     lines += (
-        ["## Where the paper's numbers cannot all be met (and why)", ""]
+        ["## Where the paper's numbers cannot all be met (and why), and what they show", ""]
         + [f"- {t}" for t in CONTRADICTIONS]
         + [""]
     )

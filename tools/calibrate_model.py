@@ -44,7 +44,9 @@ eq. 25 residuals); Table 1 frozen 5 of 10 (4 with the tailplane in the free stre
 squared scaled residuals 89 (with the inertia shared with the blades: c_dp 0.947, fin 3.35 m^2,
 5 of 10, 228; 1 of 10 with c_dp 0.5 and no empennage at the other values of today); eq. 25
 the same 7 misses.  Each switch (inertia, tailplane downwash) followed by three default runs
-converges (stage 2 cost 15.23).
+converges (stage 2 cost 15.23).  Tests (tests/model/test_calibration.py): the YAML is a fixed
+point of the default run; from fourteen values reset to neutral numbers, four default runs with
+--write find it again within 1e-3 (slow).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).

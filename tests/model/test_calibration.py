@@ -1,0 +1,81 @@
+"""tools/calibrate_model.py: the YAML holds what the fit gives (issue: "its result is what the YAML
+holds"), and the fit finds it again from neutral starting values."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from heli_plant_node.config_paths import config_dir
+
+ROOT = Path(__file__).resolve().parents[2]
+TOOL = ROOT / "tools" / "calibrate_model.py"
+#: "  name   old ->   new" (stages 2 and 2b) or "  name -> new" (stage 1)
+LINE = re.compile(r"^\s+([a-z_0-9]+)\s+(?:[-+0-9.e]+\s+)?->\s+([-+0-9.e]+)\s*$", re.M)
+
+
+def _run(env: dict | None = None, *args: str) -> str:
+    out = subprocess.run(
+        [sys.executable, str(TOOL), "--config", "paper", *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
+        timeout=600,
+        check=True,
+    )
+    return out.stdout
+
+
+def _values(path: Path) -> dict[str, float]:
+    raw = yaml.safe_load(path.read_text())["parameters"]
+    return {k: float(v["value"]) for k, v in raw.items()}
+
+
+def _close(a: float, b: float) -> bool:
+    # stage 1 prints 4 decimals, the others 6 significant digits
+    return abs(a - b) <= 1e-3 * max(abs(b), 0.1)
+
+
+def test_the_paper_yaml_is_a_fixed_point_of_the_default_calibration():
+    """A default run (stages 1, 2 and 2b) from the YAML proposes the YAML's values again."""
+    stdout = _run()
+    fitted = dict((k, float(v)) for k, v in LINE.findall(stdout))
+    assert {"segment_fraction_1", "hub_x", "tailplane_incidence", "fin_area"} <= set(fitted)
+    yaml_values = _values(config_dir("helicopter") / "puma_paper.yaml")
+    moved = {k: (yaml_values[k], v) for k, v in fitted.items() if not _close(v, yaml_values[k])}
+    assert not moved, moved
+    assert "within tolerance 5 -> 5 of 10" in stdout
+
+
+@pytest.mark.slow
+def test_the_calibration_finds_the_yaml_again_from_neutral_values(tmp_path):
+    """Fourteen fitted values reset to round, neutral numbers; four default runs with --write (in a
+    copy of config/) land on the committed values within 1e-3 (measured: 5e-4 at most, the
+    tailplane incidence; stage 2 cost 98.8 -> 15.226, Table 1 2 -> 5 of 10)."""
+    cfg = tmp_path / "config"
+    shutil.copytree(config_dir(), cfg)
+    path = cfg / "helicopter" / "puma_paper.yaml"
+    committed = _values(path)
+    start = {
+        "hub_x": 0.0, "lag_spring": 4e5, "bend_spring_2": 2e5, "tail_thrust_gain": 3e4,
+        "fuselage_cd_friction": 0.05, "tailplane_incidence": 0.0, "fuselage_cd_pressure": 0.5,
+        "fin_area": 1.395, "lag_damper": 2000.0, "bend_spring_1": 1.5e5, "bend_damper_1": 1000.0,
+        "drag_rise": 0.05, "segment_fraction_1": 0.3, "segment_fraction_2": 0.35,
+    }  # fmt: skip
+    text = path.read_text()
+    for key, value in start.items():
+        text, n = re.subn(rf"(  {key}: {{value: )[-+0-9.e]+", rf"\g<1>{value!r}", text)
+        assert n == 1, key
+    path.write_text(text)
+    for _ in range(4):
+        stdout = _run({"HELI_CONFIG_DIR": str(cfg)}, "--write")
+    assert "within tolerance 5 -> 5 of 10" in stdout
+    found = _values(path)
+    moved = {k: (committed[k], found[k]) for k in start if not _close(found[k], committed[k])}
+    assert not moved, moved

@@ -365,7 +365,7 @@ def _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, 
 
 
 @_njit
-def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs, T, T1,
+def _accelerations(x, u, lam, chi, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1,
                    T2, q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot):  # fmt: skip
     """Mass matrix, right-hand side and solve (model._assemble) at one azimuth into xdot;
     returns the status."""
@@ -559,9 +559,6 @@ def _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t
     if prm[25] > 0:
         xa = -prm[26]
         k0, k1, k2 = _cross(w[0], w[1], w[2], xa, 0.0, 0.0)
-        vs0 = vel[0] * c_bs[0, 0] + vel[1] * c_bs[1, 0] + vel[2] * c_bs[2, 0]
-        vs2 = vel[0] * c_bs[0, 2] + vel[1] * c_bs[1, 2] + vel[2] * c_bs[2, 2]
-        chi, _ = _skew(lam, vs0, vs2, prm)
         imm = lam * math.sin(chi) ** 2 if chi > 0.0 else 0.0  # tail.wake_immersion
         vx, vz = -(vel[0] + k0), -(vel[2] + k2) + prm[36] * imm
         fz = 0.5 * rho * prm[25] * prm[27] * abs(vx) * (vz + vx * prm[35])
@@ -630,14 +627,14 @@ def derivatives(x, u, psi, lam_guess, xdot, prm, arm, seg, arclen, dr, dm, c_bs,
     _kinematics(x, u, psi, prm, arm, seg, arclen, c_bs, r_hub, T, T1, T2, q_mb, qd_mb, q, qd, r,
                 a_rest, gq, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, E)  # fmt: skip
     k1 = (1, 4, 9)
-    lam, lamc, status = _inflow(x, lam_guess, False, np.nan, prm, dr, c_bs, ut0.reshape(k1),
+    lam, _, chi, status = _inflow(x, lam_guess, False, np.nan, prm, dr, c_bs, ut0.reshape(k1),
                                 up0.reshape(k1), tz.reshape(k1), nz.reshape(k1), tx.reshape(k1),
                                 ty.reshape(k1), nx.reshape(k1), ny.reshape(k1),
                                 theta.reshape(k1), coscyc.reshape(k1),
                                 f_rot.reshape((1, 4, 9, 3)))  # fmt: skip
     if status != 0:
         return lam, status
-    st = _accelerations(x, u, lam, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs, T, T1,
+    st = _accelerations(x, u, lam, chi, xdot, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, T, T1,
                         T2, q_mb, qd_mb, q, qd, r, a_rest, gq, E, f_rot)  # fmt: skip
     return lam, st
 
@@ -661,7 +658,8 @@ def _arrays(n_az):
 def _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0, tz, nz, tx, ty, nx, ny,
             theta, coscyc, f_rot):  # fmt: skip
     """lambda_0 from eq. 11 with the azimuth-mean thrust (or held at lam_guess), lambda_c from
-    eq. 10 (or held at lamc_fix unless NaN), and the strip forces into f_rot; (lam, lamc, status).
+    eq. 10 (or held at lamc_fix unless NaN), and the strip forces into f_rot; (lam, lamc, chi,
+    status) with chi the wake angle of eq. 10.
     """
     vel = x[0:3]
     rho = prm[3]
@@ -679,13 +677,13 @@ def _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0, tz, nz, t
         lam, status = _solve_inflow(lam_guess, vs0, vs1, vs2, rho_a2, ut0, up0, tz, nz, tx, ty,
                                     nx, ny, theta, coscyc, qdr, prm, f_rot, lamc_fix)  # fmt: skip
         if status != 0:
-            return lam, np.nan, status
-    _, lamc = _skew(lam, vs0, vs2, prm)
+            return lam, np.nan, np.nan, status
+    chi, lamc = _skew(lam, vs0, vs2, prm)
     if lamc_fix == lamc_fix:
         lamc = lamc_fix
     _thrust_and_loads(lam, lamc, ut0, up0, tz, nz, tx, ty, nx, ny, theta, coscyc, qdr, prm, f_rot,
                       True)  # fmt: skip
-    return lam, lamc, 0
+    return lam, lamc, chi, 0
 
 
 @_njit
@@ -700,14 +698,14 @@ def averaged(x, u, az, lam_guess, lam_held, lamc_fix, xdot, prm, arm, seg, arcle
         _kinematics(x, u, az[k], prm, arm, seg, arclen, c_bs, r_hub, T[k], T1[k], T2[k], q_mb[k],
                     qd_mb[k], q[k], qd[k], r[k], a_rest[k], gq[k], ut0[k], up0[k], tz[k], nz[k],
                     tx[k], ty[k], nx[k], ny[k], theta[k], coscyc[k], E[k])  # fmt: skip
-    lam, lamc, status = _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0, tz, nz,
-                                tx, ty, nx, ny, theta, coscyc, f_rot)  # fmt: skip
+    lam, lamc, chi, status = _inflow(x, lam_guess, lam_held, lamc_fix, prm, dr, c_bs, ut0, up0,
+                                     tz, nz, tx, ty, nx, ny, theta, coscyc, f_rot)  # fmt: skip
     if status != 0:
         return lam, lamc, status
     one = np.empty(xdot.shape[0])
     xdot[:] = 0.0
     for k in range(n_az):
-        st = _accelerations(x, u, lam, one, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t, c_bs,
+        st = _accelerations(x, u, lam, chi, one, prm, seg, dm, r_hub, cg, i_f, r_as, fus, r_t,
                             T[k], T1[k], T2[k], q_mb[k], qd_mb[k], q[k], qd[k], r[k], a_rest[k],
                             gq[k], E[k], f_rot[k])  # fmt: skip
         if st != 0:

@@ -297,20 +297,21 @@ def test_the_40kt_lag_cross_terms_need_the_tailplane_in_the_downwash(params, bco
     80 kt 0.08, hover none): with it the cross terms are +5 and +4 % off, without it -18 and
     -19 %.  Both entries measure one quantity (the 40 kt beta_c), and the factor (the fuselage's,
     1) is not fitted to them; the 10 % band holds for about 0.4-1.2."""
-    with_wash = [
-        e for e in bcomp["level_40kt"] if e["state"] in ("zeta_0_dot", "zeta_s_dot") and (
-            (e["state"], e["input"]) in (("zeta_0_dot", 2), ("zeta_s_dot", 0)))
-    ]
-    assert len(with_wash) == 2 and all(abs(e["frozen_error"]) < 0.1 for e in with_wash)
+    def lag_cross(comparison):  # (state, input) -> frozen-inflow error, the two entries
+        pairs = (("zeta_0_dot", 2), ("zeta_s_dot", 0))
+        rows = comparison["level_40kt"]
+        return {(e["state"], e["input"]): e["frozen_error"] for e in rows
+                if (e["state"], e["input"]) in pairs}  # fmt: skip
+
+    with_wash = lag_cross(bcomp)
+    assert len(with_wash) == 2 and all(abs(v) < 0.1 for v in with_wash.values())
     free = params.replace(tailplane_downwash_factor=0.0, tailplane_incidence=-0.0718)
     for key in ("hover", "level_80kt"):  # the same eq. 25 trims
         a, b = (
             {r["name"]: r["ours"] for r in trim_comparison(q)[key]["rows"]} for q in (params, free)
         )
         assert max(abs(a[n] - b[n]) for n in ANGLE_KEYS) < 1e-3, key
-    cross = {
-        (e["state"], e["input"]): e["frozen_error"] for e in b_comparison(free)["level_40kt"]
-    }
+    cross = lag_cross(b_comparison(free))
     assert cross[("zeta_0_dot", 2)] == pytest.approx(-0.18, abs=0.02)
     assert cross[("zeta_s_dot", 0)] == pytest.approx(-0.19, abs=0.02)
 

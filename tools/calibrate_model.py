@@ -11,11 +11,11 @@ divided by its tolerance (hover controls, attitude and beta_c 0.005 rad, the oth
 1-3 fly there.
 Left out of the fit: phi_A and beta_s (hover and 80 kt) and the 80 kt theta_c, so that the
 lateral trim is evidence, not a fit.  With the free-body hub of physics (`--set
-lag_reaction_blades=4 --set lag_profile_drag=1`: K_T 38.7 kN/rad, stage 2 cost 15.29, Table 1 5
-of 10 with the YAML's stage 2b values, sum of squares 58.7) the printed lateral trim, which
+lag_reaction_blades=4 --set lag_profile_drag=1`: K_T 38.9 kN/rad, stage 2 cost 37.4, Table 1 6
+of 10 with the YAML's stage 2b values, 8 after its own stage 2b) the printed lateral trim, which
 implies a tail side force of ~0.7 kN, cannot be met together with the printed yaw trim
 (model_data.md note 6).  With `paper`'s hub taking one blade's lag reaction and lag rows without
-delta_0 (the YAML; 2026-12-17) the fit gives K_T 7.8 kN/rad, stage 2 cost 2.76 and all 24 eq. 25
+delta_0 (the YAML; 2026-12-17) the fit gives K_T 7.8 kN/rad, stage 2 cost 3.1 and all 24 eq. 25
 entries met (tests/model/test_validation.py, FREE_BODY_HUB).
 
 Stage 1 (before the trims, fit_blade): the blade structure (segment lengths, hinge offset, inner
@@ -40,23 +40,26 @@ in the rotor downwash, tail.wake_immersion; -1 / -2 % with the one-blade lag rea
 2026-12-17; -4 / -6 % with the fitted fuselage line).
 
 Stage 2b (`paper`; alone: --table1-only): the fuselage crossflow drag c_dp of eq. 12, the fin
-area and the fuselage reference line of eq. 15 (TABLE1_FIT), with stage 2's values but the outer
-bending spring (TABLE1_TRIM_KEYS), fitted to Table 1 "our model" (inflow frozen) and the eq. 25
-trims together, Cauchy loss; stage 2 is its starting point, so a default run moves stage 2's
-values and 2b moves them back (the YAML is 2b's).  The fin: the paper's text lists no
-empennage, but its 40 kt A_p q row needs Padfield's tailplane (in the YAML unfitted) and its
-80 kt Dutch roll more directional stiffness than Padfield's fin gives.  The fuselage line
-(x_F, z_F, unpublished; assumed before through the cg, 5 m to the nose): where the crossflow
-forces act.  Result (2026-12-17, the YAML; the rotor without the yaw rate, rotor_yaw_rate = 0;
-three default runs converge): c_dp 1.2 on its upper bound, fin 3.12 m^2, x_F 4.55 m, z_F 0.67 m
-below the cg, tailplane incidence -0.012 rad, Table 1 6 of 10 (4 with the line through the cg;
-5 with the yaw rate), sum of squared scaled residuals 22.0; eq. 25 no miss.  The outer bending
-spring stays stage 2's (the printed bending): freed in 2b it moves to 2.5e5 N m/rad with the
-same 6 of 10; fitted to Table 1 alone it goes to its bound (2e6) and halves the direct cyclic
-hub forces of B_p (u/theta_c, v/theta_s below 1e-2) that ours match at the trim value.  Tests
-(tests/model/test_calibration.py): the YAML is a fixed point of the default run; from sixteen
-values reset to neutral numbers, four default runs with --write find it again within 1e-3
-(slow; the drag rise, a flat direction of stage 1, within 5e-4).
+area, the fuselage reference line of eq. 15 and the hub height (TABLE1_FIT), with stage 2's
+values but the outer bending spring (TABLE1_TRIM_KEYS), fitted to Table 1 "our model" (inflow
+frozen), the eq. 25 trims and the appendix B_p entries above 1e-2 together, Cauchy loss; stage
+2 is its starting point, so a default run moves stage 2's values and 2b moves them back (the
+YAML is 2b's).  The fin: the paper's text lists no empennage, but its 40 kt A_p q row needs
+Padfield's tailplane (in the YAML unfitted) and its 80 kt Dutch roll more directional stiffness
+than Padfield's fin gives.  The fuselage line (x_F, z_F, unpublished; assumed before through
+the cg, 5 m to the nose): where the crossflow forces act.  The hub height: the lever of the
+rotor forces about the cg, which the paper does not print (Padfield's Puma: 2.157 m, grade C,
+kept in `padfield`).  Result (2026-12-17, the YAML; five default runs converge): the hub 1.02 m
+above the cg, c_dp 1.2 on its upper bound, fin 2.66 m^2, x_F 3.5 m on its bound, z_F 0.28 m
+below the cg, tailplane incidence -0.037 rad; Table 1 10 of 10, eq. 25 24 of 24, B_p 34 of 34.
+With Padfield's hub height and the rest as fitted, 6 of 10: Table 1 asks for two thirds of the
+roll damping our rotor makes at 2.157 m, and the lever is where it is made; the printed
+numbers that prefer 2.157 m (the A_p q row's lag-rate entry, the bending rows' rate entries,
+the hover lateral trim) are in the report and pinned in tests/model/test_validation.py.  The
+outer bending spring stays stage 2's (the printed bending).  Tests
+(tests/model/test_calibration.py): the YAML is a fixed point of the default run; from
+seventeen values reset to neutral numbers (the hub at 2.157 m), four default runs with --write
+find it again within 1e-3 (slow; the drag rise, a flat direction of stage 1, within 5e-4).
 
 Stage 3 (--modes-only): fuselage lift factor, height, pressure drag and the tail hub drag fitted
 to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for `padfield`).
@@ -64,17 +67,17 @@ to a Table 1 column (the paper's "our model" column for `paper`, Padfield's for 
 Stage 4 (--joint): every unpublished or C/D-graded value (JOINT_FIT, with physical bounds) fitted
 to eq. 25 and Table 1 at once; the paper's column is compared with frozen-inflow eigenvalues (see
 JointFit).  Result for `paper` (2026-12-17, `--joint --max-nfev 60`, not written to the YAML):
-cost 25.1 -> 13.2 in 145 evaluations, Table 1 9 of 10 (all but the 80 kt roll subsidence), eq.
-25 no miss, but with five values moved onto a bound (hub height 1.8 m, lag damper 1000 N m
-s/rad, fuselage height 2.6 m, x_F 3.5 m, tail hub drag area 0.02 m^2; c_dp and the fuselage
-lift factor stay on theirs) and at the price of printed
-numbers the fit does not see: the 40 kt B_p lag cross terms -12 and -13 % (the B check's 10 %),
-the A_p q row's M_q +60 % and the lag rows the lag damper sets.  With --with-bp (the B_p
-entries above 1e-2 in the fit) and --set hub_height=2.157 (held values are not fitted): 7 of
-10, all 34 B_p entries, the lag damper on its bound (A_p zeta_s_dot/zeta_c -22 %, M_q +39 %);
-with --starts 8 --seed 2 as well, six of the eight random starts end at the same cost (20.70),
-one at 57.9 (2 of 10) and one at 940 (423 s in all).  No fit meets the 80 kt roll subsidence
-(tests/model/test_calibration.py, slow).  The YAML keeps stages 1, 2 and 2b.
+cost 8.10 -> 6.83, Table 1 10 of 10, eq. 25 no miss, every B_p entry, the hub 1.00 m above the
+cg (stage 2b: 1.02 m), but with eight values on a bound (the lag damper 1000 N m s/rad, the tail
+arm 9.5 m, height 1.0 m and hub drag area 0.02 m^2, the fuselage height 2.6 m, x_F, c_dp and
+the hinge offset 0), so the YAML keeps the staged fit.  With --with-bp (the B_p entries above
+1e-2 in the fit) and --set hub_height=2.157 (held values are not fitted): 7 of 10, all 34 B_p
+entries, the lag damper on its bound (cost 20.75; before the hub was fitted, the same minimum
+came from six of eight random starts, --starts 8 --seed 2).  Before the hub's bounds were
+opened below 1.8 m no fit met the 80 kt roll subsidence; with the hub held (--with-bp, from
+that YAML) the count rises as the lever falls: 2.157 m 7, 2.0 m 8, 1.6 m 9, 1.0 m 10 of 10,
+0.5 m 8 (the free and held runs: tests/model/test_calibration.py, slow).  The YAML keeps
+stages 1, 2 and 2b.
 
 --scan KEY=V1,V2,...: the Table 1 counts for each value of one parameter; --set KEY=VALUE holds a
 value other than the YAML's during a fit (stage 4 leaves a held value out of its fitted ones).
@@ -355,7 +358,7 @@ def fit_modes(base, column: str, max_nfev: int):
 #: stage 4 (--joint): bounds of every value that is unpublished (grade "-") or only graded C/D
 JOINT_FIT = {
     "hinge_offset": (0.0, 0.4),  # e/R <= 0.053; 0 is Padfield's centre-spring rotor
-    "hub_height": (1.8, 2.4),  # model_data.md 2.157 / 2.186 (C), about +-10 %
+    "hub_height": (0.5, 2.4),  # model_data.md 2.157 / 2.186 (C); as stage 2b (TABLE1_FIT)
     "hub_x": (-0.5, 0.5),
     "lag_spring": (1e3, 2e6),
     "lag_damper": (1e3, 1e4),  # about 6-50 % of critical for the lag mode
@@ -522,8 +525,17 @@ def fit_joint(
 #: the fin area (directional stiffness and yaw damping in forward flight; Padfield's Puma fin is
 #: 1.395 m^2 at lift slope 4; the upper bound adds the tail rotor's response to sideslip that
 #: eq. 16 leaves out, 273 N s/m (`padfield`), as a fin: 2 k_v / (rho V a) = 2.7 m^2 at 80 kt)
-#: and the fuselage reference line (FUSELAGE_LINE)
-TABLE1_FIT = {"fuselage_cd_pressure": (0.1, 1.2), "fin_area": (0.5, 4.0), **FUSELAGE_LINE}
+#: and the fuselage reference line (FUSELAGE_LINE); and the hub height, the lever of the rotor
+#: forces about the cg, which the paper does not print: Table 1 asks for two thirds of the roll
+#: damping our rotor gives at Padfield's 2.157 m (model_data.md, grade C; `padfield` keeps it),
+#: and the lever is where that damping is made (bounds: searched from about a quarter of the
+#: published height up to +10 %)
+TABLE1_FIT = {
+    "fuselage_cd_pressure": (0.1, 1.2),
+    "fin_area": (0.5, 4.0),
+    **FUSELAGE_LINE,
+    "hub_height": (0.5, 2.4),
+}
 #: refitted with TABLE1_FIT in stage 2b, so that the trims hold: stage 2's values but the outer
 #: bending spring, which stays stage 2's fit to the printed bending (freed here it moves to 2.5e5
 #: with the same Table 1 count; Table 1 alone would stiffen it to its bound, 2e6, which halves
@@ -533,12 +545,12 @@ TABLE1_TRIM_KEYS = tuple(k for k in FIT if k != "bend_spring_2")
 
 def fit_table1(params, max_nfev: int):
     """Stage 2b: TABLE1_FIT with the trim values (TABLE1_TRIM_KEYS) fitted to Table 1 "our
-    model" (frozen inflow) and the eq. 25 trims at once.
+    model" (frozen inflow), the eq. 25 trims and the appendix B_p entries above 1e-2 at once.
 
-    A Cauchy loss (scipy least_squares, f_scale 1 = one tolerance) keeps the entries that no
-    value reaches (the 80 kt roll subsidence, 1.5 x Table 1's) from deciding the fit."""
+    A Cauchy loss (scipy least_squares, f_scale 1 = one tolerance) keeps an entry that no value
+    reaches from deciding the fit."""
     keys = {**{k: FIT[k] for k in TABLE1_TRIM_KEYS}, **TABLE1_FIT}
-    fit = JointFit("paper", "ours", "frozen", keys, trims=True)
+    fit = JointFit("paper", "ours", "frozen", keys, trims=True, with_b=True)
     fit.trim_fit.base = params
     sol = fit.solve(max_nfev, loss="cauchy", f_scale=1.0)
     return fit.to_params(sol.x), sol
@@ -758,7 +770,7 @@ def run_table1(args, params, t0: float) -> int:
     if args.write:
         note = (
             "tools/calibrate_model.py stage 2b, eq. 25 trims + Table 1 'our model' (frozen"
-            f" inflow), Cauchy loss, {after} of 10 within tolerance"
+            f" inflow) + appendix B_p, Cauchy loss, {after} of 10 within tolerance"
         )
         write_yaml(args.config, values, note)
         print(f"written to {resolve_config_path(args.config)}")

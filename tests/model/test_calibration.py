@@ -47,23 +47,22 @@ def test_the_paper_yaml_is_a_fixed_point_of_the_default_calibration():
     drag rise within 5e-4: stage 1's cost is nearly flat in it, see the slow test below)."""
     stdout = _run()
     fitted = dict((k, float(v)) for k, v in LINE.findall(stdout))
-    assert {"segment_fraction_1", "hub_x", "tailplane_incidence", "fin_area"} <= set(fitted)
+    assert {"segment_fraction_1", "hub_x", "tailplane_incidence", "fin_area", "hub_height"} <= set(
+        fitted
+    )
     yaml_values = _values(config_dir("helicopter") / "puma_paper.yaml")
     moved = {k: (yaml_values[k], v) for k, v in fitted.items() if not _close(v, yaml_values[k])}
     assert set(moved) <= {"drag_rise"}, moved
     assert fitted["drag_rise"] == pytest.approx(yaml_values["drag_rise"], abs=5e-4)
-    assert "within tolerance 6 -> 6 of 10" in stdout
+    assert "within tolerance 10 -> 10 of 10" in stdout
 
 
 @pytest.mark.slow
 def test_the_calibration_finds_the_yaml_again_from_neutral_values(tmp_path):
-    """Sixteen fitted values reset to round, neutral numbers (the fuselage line at its former
-    assumed place, 5 m to the nose through the cg); four default runs with --write (in a copy of
-    config/) land on the committed values within 1e-3 (measured 2026-12-17: 1e-5 at most after
-    four runs; stage 2 cost 276 -> 54.7 in the first run, 2.757 from the third; Table 1 3 -> 6
-    of 10), except the drag rise: stage 1's cost is nearly flat in it, and from 0.05 it settles
-    at 0.02645 (runs 4 and 5 the same), while from the YAML's 0.02648 a run proposes 0.0265
-    (test above); both within 5e-4."""
+    """Seventeen fitted values reset to round, neutral numbers (the fuselage line at its former
+    assumed place, 5 m to the nose through the cg; the hub at Padfield's 2.157 m); four default
+    runs with --write (in a copy of config/) land on the committed values within 1e-3, except
+    the drag rise: stage 1's cost is nearly flat in it (within 5e-4)."""
     cfg = tmp_path / "config"
     shutil.copytree(config_dir(), cfg)
     path = cfg / "helicopter" / "puma_paper.yaml"
@@ -73,7 +72,7 @@ def test_the_calibration_finds_the_yaml_again_from_neutral_values(tmp_path):
         "fuselage_cd_friction": 0.05, "tailplane_incidence": 0.0, "fuselage_cd_pressure": 0.5,
         "fin_area": 1.395, "lag_damper": 2000.0, "bend_spring_1": 1.5e5, "bend_damper_1": 1000.0,
         "drag_rise": 0.05, "segment_fraction_1": 0.3, "segment_fraction_2": 0.35,
-        "fuselage_nose_x": 5.0, "fuselage_nose_z": 0.0,
+        "fuselage_nose_x": 5.0, "fuselage_nose_z": 0.0, "hub_height": 2.157,
     }  # fmt: skip
     text = path.read_text()
     for key, value in start.items():
@@ -82,7 +81,7 @@ def test_the_calibration_finds_the_yaml_again_from_neutral_values(tmp_path):
     path.write_text(text)
     for _ in range(4):
         stdout = _run({"HELI_CONFIG_DIR": str(cfg)}, "--write")
-    assert "within tolerance 6 -> 6 of 10" in stdout
+    assert "within tolerance 10 -> 10 of 10" in stdout
     found = _values(path)
     moved = {k: (committed[k], found[k]) for k in start if not _close(found[k], committed[k])}
     assert set(moved) <= {"drag_rise"}, moved
@@ -92,16 +91,17 @@ def test_the_calibration_finds_the_yaml_again_from_neutral_values(tmp_path):
 @pytest.mark.slow
 def test_what_the_joint_fit_reaches_and_what_it_costs():
     """Stage 4 (every unpublished or C/D-graded value at once, tools/calibrate_model.py --joint)
-    from the YAML, measured 2026-12-17: fitted to eq. 25 and Table 1 it meets 9 of 10 (all but
-    the 80 kt roll subsidence) but breaks two appendix B_p entries (the 40 kt lag cross terms,
-    -12 and -13 %) with the hub on its lower bound (1.8 m, published 2.157); with the B_p
-    entries in the fit and the published hub height held it meets 7 of 10 and every B_p entry,
-    with the lag damper on its bound (which moves the A_p lag row the stage 1 fit matches).  The
-    YAML (stages 1, 2, 2b) keeps 6 of 10 with every printed A_p rotor entry above 0.5 within
-    10 %.  No fit meets the 80 kt roll subsidence (report: what Table 1 asks of L_p)."""
+    from the YAML, measured 2026-12-17: fitted to eq. 25 and Table 1 it meets 10 of 10 and every
+    appendix B_p entry with the hub lever where stage 2b puts it (about 1.0 m, inside its
+    bounds), at the price of eight values on their bounds (the lag damper, the tail arm, height
+    and hub drag among them), so the YAML keeps the staged fit.  With Padfield's hub height
+    held (--with-bp --set hub_height=2.157) it meets 7 of 10 and every B_p entry, with the lag
+    damper on its bound: the lever, not the other values, is what Table 1 asks for."""
     free = _run(None, "--joint", "--max-nfev", "60")
-    assert "within tolerance 9 of 10; appendix B_p entries above 1e-2 within 10 %: 32 of 34" in free
-    assert "hub_height" in free.splitlines()[-1]  # on a bound
+    b_all = "appendix B_p entries above 1e-2 within 10 %: 34 of 34"
+    assert f"within tolerance 10 of 10; {b_all}" in free
+    last = free.splitlines()[-1]
+    assert "hub_height" not in last and "lag_damper" in last  # on a bound
     held = _run(None, "--joint", "--with-bp", "--set", "hub_height=2.157", "--max-nfev", "60")
     assert "within tolerance 7 of 10; appendix B_p entries above 1e-2 within 10 %: 34 of 34" in held
     last = held.splitlines()[-1]

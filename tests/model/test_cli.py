@@ -32,16 +32,16 @@ def test_linearize_writes_npz(tmp_path, capsys):
 
 def test_modes_lists_the_flight_modes_with_what_they_are(capsys):
     """`heli model modes`: at 80 kt (inflow frozen) the Dutch roll is the lateral (v, r) pair
-    near -0.52 + 2.63i and the phugoid the longitudinal (u, theta) one; period and time to half
+    near -0.54 + 2.53i and the phugoid the longitudinal (u, theta) one; period and time to half
     amplitude follow from the eigenvalue; two conditions give two tables."""
     argv = ["modes", "--speeds", "80", "--condition", "hover", "--inflow", "frozen", "--json"]
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
     assert [d["condition"] for d in out] == ["hover", "level:80kt"]
     modes = out[1]["modes"]
-    dr = min(modes, key=lambda m: abs(complex(*m["eigenvalue"]) - (-0.52 + 2.63j)))
-    ph = min(modes, key=lambda m: abs(complex(*m["eigenvalue"]) - (-0.02 + 0.17j)))
-    assert abs(complex(*dr["eigenvalue"]) - (-0.52 + 2.63j)) < 0.05
+    dr = min(modes, key=lambda m: abs(complex(*m["eigenvalue"]) - (-0.54 + 2.53j)))
+    ph = min(modes, key=lambda m: abs(complex(*m["eigenvalue"]) - (-0.02 + 0.14j)))
+    assert abs(complex(*dr["eigenvalue"]) - (-0.54 + 2.53j)) < 0.05
     assert dr["kind"] == "lateral" and set(dr["main_states"]) == {"v", "r"}
     assert ph["kind"] == "longitudinal" and set(ph["main_states"]) == {"u", "theta"}
     re, im = dr["eigenvalue"]

@@ -54,41 +54,42 @@ def test_participation_separates_decoupled_axes_whatever_the_state_units():
 
 def test_the_paper_models_flight_modes_are_what_table1_names(frozen):
     """Our modes (inflow frozen) by participation: at 80 kt the Dutch roll is lateral (v, r), the
-    phugoid longitudinal (u, theta), the spiral lateral (phi, r), the roll subsidence lateral
-    (p) and the short-period mode longitudinal (q, w); in hover the yaw subsidence is lateral
-    (r), the heave subsidence longitudinal (w), the two slow oscillations are the longitudinal
-    (theta, u) and the lateral (phi, v) phugoids, coupled, and the fast pair couples roll and
-    pitch (q, p)."""
+    phugoid longitudinal (u, theta), the spiral lateral (phi), the roll subsidence lateral (p)
+    and the short-period mode longitudinal (w, q); in hover the yaw subsidence is lateral (r),
+    the two slow oscillations are the longitudinal (theta, u) and the lateral (phi, v) phugoids,
+    and the fast pair couples pitch and roll (q, p).  The hover roll and heave subsidences lie
+    close together (about -1.2) and mix into one real mode (p, w; 0.4 longitudinal)."""
     chars = {}
     for key in ("hover", "80"):
         lm = frozen[key]
         lam, ch = flight_modes_with_character(lm.A, lm.omega, lm.radius)
         chars[key] = sorted(zip(lam, ch), key=lambda e: (abs(e[0]), e[0].imag))
-    dr = min(chars["80"], key=lambda e: abs(e[0] - (-0.56 + 2.70j)))[1]
-    ph = min(chars["80"], key=lambda e: abs(e[0] - (-0.02 + 0.17j)))[1]
-    sp = min(chars["80"], key=lambda e: abs(e[0] - (-0.02)))[1]
-    rs = min(chars["80"], key=lambda e: abs(e[0] - (-1.56)))[1]
-    pq = min(chars["80"], key=lambda e: abs(e[0] - (-0.98 + 1.90j)))[1]
+    dr = min(chars["80"], key=lambda e: abs(e[0] - (-0.54 + 2.53j)))[1]
+    ph = min(chars["80"], key=lambda e: abs(e[0] - (-0.02 + 0.14j)))[1]
+    sp = min(chars["80"], key=lambda e: abs(e[0] - (-0.03)))[1]
+    rs = min(chars["80"], key=lambda e: abs(e[0] - (-1.19)))[1]
+    pq = min(chars["80"], key=lambda e: abs(e[0] - (-0.99 + 2.03j)))[1]
     assert dr.kind == "lateral" and set(dr.main_states) == {"v", "r"}
     assert ph.kind == "longitudinal" and set(ph.main_states) == {"u", "theta"}
     assert sp.kind == "lateral" and "phi" in sp.main_states
     assert rs.kind == "lateral" and rs.main_states[0] == "p"
-    assert pq.kind == "longitudinal" and pq.main_states[0] == "q"
+    assert pq.kind == "longitudinal" and set(pq.main_states) == {"w", "q"}
     h = {k: min(chars["hover"], key=lambda e: abs(e[0] - z))[1] for k, z in
-         {"yaw": -0.11, "heave": -1.13, "lon": 0.16 + 0.49j, "lat": 0.05 + 0.57j,
-          "fast": -1.25 + 0.20j}.items()}
+         {"yaw": -0.14, "roll_heave": -1.21, "lon": 0.15 + 0.50j, "lat": 0.06 + 0.43j,
+          "fast": -1.01 + 0.14j}.items()}
     assert h["yaw"].kind == "lateral" and h["yaw"].main_states[0] == "r"
-    assert h["heave"].longitudinal > 0.7 and h["heave"].main_states[0] == "w"
-    assert 0.6 < h["lon"].longitudinal < 0.8 and h["lon"].main_states == ("theta", "u")
-    assert 0.2 < h["lat"].longitudinal < 0.45 and h["lat"].main_states == ("phi", "v")
+    assert 0.3 < h["roll_heave"].longitudinal < 0.5
+    assert set(h["roll_heave"].main_states) == {"p", "w"}
+    assert h["lon"].longitudinal > 0.8 and h["lon"].main_states == ("theta", "u")
+    assert h["lat"].longitudinal < 0.2 and h["lat"].main_states == ("phi", "v")
     assert set(h["fast"].main_states) == {"q", "p"}
 
 
 def test_quasi_static_model_keeps_the_flight_modes(frozen):
-    """Residualising the 32 rotor states moves no flight mode by more than 8 % in hover (the
-    roll-pitch pair, -1.22+0.26i -> -1.16+0.20i) and 8 % at 80 kt (the roll subsidence,
-    -1.57 -> -1.44): close, but not close enough, which is why the inverse problem takes its
-    modes from the full A instead."""
+    """Residualising the 32 rotor states moves no flight mode by more than 5 % in hover (the
+    roll-heave mode, -1.21 -> -1.15) and 8 % at 80 kt (the roll subsidence, -1.19 -> -1.10):
+    close, but not close enough, which is why the inverse problem takes its modes from the full
+    A instead."""
     for key, tol in (("hover", 0.12), ("80", 0.10)):
         lm = frozen[key]
         full = flight_eigenvalues(lm.A, lm.omega, lm.radius)

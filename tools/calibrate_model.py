@@ -37,7 +37,7 @@ diagonals 45 % low; with lambda_c r/R on every azimuth ("linearly distributed al
 it ends at 16.4 with both 80 kt values and the lag diagonals within tolerance (the 40 kt lag
 cross terms then go from +3 % to -13 %; -18 % after stage 2b, and +5 / +4 % with the tailplane
 in the rotor downwash, tail.wake_immersion; -1 / -2 % with the one-blade lag reaction of
-2026-12-17; -4 / -6 % with the fitted fuselage line).
+2026-12-17; -4 / -6 % with the fitted fuselage line; +1 / -1 % with the fitted hub lever).
 
 Stage 2b (`paper`; alone: --table1-only): the fuselage crossflow drag c_dp of eq. 12, the fin
 area, the fuselage reference line of eq. 15 and the hub height (TABLE1_FIT), with stage 2's
@@ -52,11 +52,12 @@ rotor forces about the cg, which the paper does not print (Padfield's Puma: 2.15
 kept in `padfield`).  Result (2026-12-17, the YAML; five default runs converge): the hub 1.02 m
 above the cg, c_dp 1.2 on its upper bound, fin 2.66 m^2, x_F 3.5 m on its bound, z_F 0.28 m
 below the cg, tailplane incidence -0.037 rad; Table 1 10 of 10, eq. 25 24 of 24, B_p 34 of 34.
-With Padfield's hub height and the rest as fitted, 6 of 10: Table 1 asks for two thirds of the
-roll damping our rotor makes at 2.157 m, and the lever is where it is made; the printed
-numbers that prefer 2.157 m (the A_p q row's lag-rate entry, the bending rows' rate entries,
-the hover lateral trim) are in the report and pinned in tests/model/test_validation.py.  The
-outer bending spring stays stage 2's (the printed bending).  Tests
+With Padfield's hub height and the rest as fitted, 6 of 10: Table 1 asks for about 0.7 of the
+roll damping and dihedral our rotor makes at 2.157 m, and the lever is where they are made;
+the printed numbers that prefer 2.157 m (the A_p q row's lag-rate entry, the bending rows'
+rate entries, the hover lateral trim) are in the report and pinned in
+tests/model/test_validation.py.  The outer bending spring stays stage 2's (the printed
+bending).  Tests
 (tests/model/test_calibration.py): the YAML is a fixed point of the default run; from
 seventeen values reset to neutral numbers (the hub at 2.157 m), four default runs with --write
 find it again within 1e-3 (slow; the drag rise, a flat direction of stage 1, within 5e-4).
@@ -526,10 +527,10 @@ def fit_joint(
 #: 1.395 m^2 at lift slope 4; the upper bound adds the tail rotor's response to sideslip that
 #: eq. 16 leaves out, 273 N s/m (`padfield`), as a fin: 2 k_v / (rho V a) = 2.7 m^2 at 80 kt)
 #: and the fuselage reference line (FUSELAGE_LINE); and the hub height, the lever of the rotor
-#: forces about the cg, which the paper does not print: Table 1 asks for two thirds of the roll
-#: damping our rotor gives at Padfield's 2.157 m (model_data.md, grade C; `padfield` keeps it),
-#: and the lever is where that damping is made (bounds: searched from about a quarter of the
-#: published height up to +10 %)
+#: forces about the cg, which the paper does not print: Table 1 asks for about 0.7 of the roll
+#: damping and dihedral our rotor gives at Padfield's 2.157 m (model_data.md, grade C;
+#: `padfield` keeps it), and the lever is where they are made (bounds: searched from about a
+#: quarter of the published height up to +10 %)
 TABLE1_FIT = {
     "fuselage_cd_pressure": (0.1, 1.2),
     "fin_area": (0.5, 4.0),

@@ -181,7 +181,7 @@ class BladeKinematics:
 def yaw_free_rate(params: HelicopterParams, geo: RotorGeometry, omega_b: np.ndarray) -> np.ndarray:
     """The body rate the blades turn with: all of it (rotor_yaw_rate = 1), or without its part
     along the shaft (0: the paper's rotor, whose A_p r column is at most 7.9e-3 in every printed
-    row, where ours with the yaw rate reaches 0.24; an ordering scheme drops r next to Omega).
+    row, where ours with the yaw rate reaches 0.25; an ordering scheme drops r next to Omega).
     omega_b (..., 3)."""
     w = np.asarray(omega_b, dtype=float)
     if params.rotor_yaw_rate == 1.0:

@@ -57,8 +57,8 @@ def test_the_paper_models_flight_modes_are_what_table1_names(frozen):
     phugoid longitudinal (u, theta), the spiral lateral (phi), the roll subsidence lateral (p)
     and the short-period mode longitudinal (w, q); in hover the yaw subsidence is lateral (r),
     the two slow oscillations are the longitudinal (theta, u) and the lateral (phi, v) phugoids,
-    and the fast pair couples pitch and roll (q, p).  The hover roll and heave subsidences lie
-    close together (about -1.2) and mix into one real mode (p, w; 0.4 longitudinal)."""
+    and the fast pair couples the roll and pitch subsidences (q, p); the real mode at -1.21,
+    which meets Table 1's heave row, mixes heave and roll (p, w; 0.4 longitudinal)."""
     chars = {}
     for key in ("hover", "80"):
         lm = frozen[key]

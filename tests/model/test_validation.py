@@ -44,8 +44,9 @@ def test_hover_trim_against_eq25(params):
     tail-rotor side force: K_T theta_T = 0.74 kN, the small force the printed lateral trim and the
     B_p theta_T column both imply, because the hub takes one blade's lag reaction (6.6 kN m of
     yaw moment; params.lag_reaction_blades, test_subsystems).  Not fitted, they are within
-    0.005 rad (phi_A -0.0010 against -0.0057); within 0.001 with Padfield's hub height (2.157 m
-    instead of the fitted 1.02 m, whose lever takes less of the tail's rolling moment)."""
+    0.005 rad (phi_A -0.0010 against -0.0057); phi_A and beta_s within 0.001 with Padfield's hub
+    height (2.157 m instead of the fitted 1.02 m: with the shorter lever the disc tilts further
+    to balance the tail rotor's rolling moment, beta_s 0.0051 against the printed 0.0021)."""
     ours, paper = _ours(params, "hover"), eq25_trim("hover")
     for k in EQ25_ANGLES + SEGMENTS:
         assert ours[k] == pytest.approx(paper[k], abs=0.01), k
@@ -184,12 +185,13 @@ def test_table1_asks_for_the_fitted_hub_lever(params, modes):
     """What Table 1 ("our model", inflow frozen) asks of our quasi-static derivatives, and the
     printed numbers that speak against the lever it is met with.
 
-    With the fitted hub height (1.02 m) the column asks for no change (rms scaled residual below
-    one tolerance in hover and at 80 kt).  With Padfield's 2.157 m and every other value as in
-    the YAML it has 6 of 10 and asks, above all, for two thirds of our rotor's roll damping
-    (L_p 0.72 in hover, 0.68 at 80 kt; M_q 0.68 and L_v 0.6 in hover), with Z_w and N_v within
-    10 %.  The appendix A_p blade rows fix the disc's response to p and q (ours match them), so
-    that damping is made at the lever of the rotor forces about the cg.  Cost, pinned: the 40 kt
+    With the fitted hub height (1.02 m) the column is met as it is (its rms scaled residual is
+    below one tolerance in hover and at 80 kt).  With Padfield's 2.157 m and every other value as
+    in the YAML it has 6 of 10 and asks for about 0.7 of our rotor's roll damping, dihedral and,
+    in hover, pitch damping (L_p 0.72 in hover and 0.68 at 80 kt, L_v 0.60 and 0.66, M_q 0.68),
+    with Z_w and N_v within 10 %.  The appendix A_p blade rows fix the disc's response to p and q
+    (ours match them within 10 %, but for two bending entries at 12 % with the fitted lever), so
+    those moments are made at the lever of the rotor forces about the cg.  Cost, pinned: the 40 kt
     A_p q row (pitch moment) from the lag rate, an in-plane hub force at that lever, is -0.064;
     ours is -0.066 at 2.157 m and -0.032 at 1.02 m (-51 %): that printed entry, with the sine
     and cosine bending rows' p and q entries (-12 %) and the unfitted hover lateral trim
@@ -206,6 +208,7 @@ def test_table1_asks_for_the_fitted_hub_lever(params, modes):
     }
     assert 0.6 < ratio["hover"]["L_p"] < 0.8 and 0.6 < ratio["level_80kt"]["L_p"] < 0.8
     assert 0.6 < ratio["hover"]["M_q"] < 0.8 and 0.5 < ratio["hover"]["L_v"] < 0.7
+    assert 0.5 < ratio["level_80kt"]["L_v"] < 0.8
     for name in ("Z_w", "N_v"):
         assert abs(ratio["hover"][name] - 1.0) < 0.1, name
     lag_lever = {
@@ -268,7 +271,7 @@ def test_b_against_appendix(bcomp):
         if e["state"].startswith("zeta") and diag:
             assert abs(e["frozen_error"]) <= 0.05, e
             checked["lag"] += 1
-        # the lag cross terms (collective row from theta_s, sine row from theta_0): -4 and -6 %
+        # the lag cross terms (collective row from theta_s, sine row from theta_0): +1 and -1 %
         if e["state"].startswith("zeta") and not diag:
             assert abs(e["frozen_error"]) <= 0.1, e
             checked["lag_cross"] += 1
@@ -428,15 +431,15 @@ def test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia(params):
 
     Gain (not fitted to this column): the v row is 0.97 of ours at 1 kt and 40 kt with our K_T of
     7.8 kN/rad, fitted to the printed theta_T with the hub taking one blade's lag reaction
-    (params.lag_reaction_blades = 1).  With the free-body hub the yaw balance needs 38.7 kN/rad
+    (params.lag_reaction_blades = 1).  With the free-body hub the yaw balance needs 38.9 kN/rad
     and the column was 0.196 of ours: the paper's tail balances ~6.6 kN m of yaw moment, a fifth
     of the rotor torque, with a 0.7 kN side force, the one its lateral trims balance.
     Inertia (why `paper` has inertia_includes_rotor = 0): solved for the tail position, the
     printed v, p, r entries give a tail arm of 9.2 m and height 1.6 m with the published inertia
     as the airframe's (the Puma's are about 9.0 m and 1.5-1.6 m), but 7.4 m and 1.3 m with the
     airframe's share of a published inertia that includes the blades.  Our model says the same:
-    per unit side force the paper's yaw acceleration is 1.06 x ours with the published airframe
-    inertia and 0.85 x with the shared one.  The roll row does not decide (1.12 x and 1.02 x:
+    per unit side force the paper's yaw acceleration is 1.05 x ours with the published airframe
+    inertia and 0.85 x with the shared one.  The roll row does not decide (1.09 x and 1.02 x:
     half of it is the Ixz coupling of the yaw acceleration)."""
     from heli_plant_node.linearize import linearize
     from heli_plant_node.model import mass_properties
@@ -473,8 +476,8 @@ def test_b_theta_t_column_shows_the_papers_tail_gain_and_inertia(params):
     assert params.inertia_includes_rotor == 0.0
     for r in column_ratios(params):
         assert r["v"] == pytest.approx(0.97, abs=0.03)
-        assert r["r"] / r["v"] == pytest.approx(1.06, abs=0.04)  # yaw per side force
-        assert r["p"] / r["v"] == pytest.approx(1.12, abs=0.04)  # roll per side force
+        assert r["r"] / r["v"] == pytest.approx(1.05, abs=0.04)  # yaw per side force
+        assert r["p"] / r["v"] == pytest.approx(1.09, abs=0.04)  # roll per side force
     for r in column_ratios(params.replace(inertia_includes_rotor=1.0)):
         assert r["r"] / r["v"] == pytest.approx(0.85, abs=0.04)
         assert r["p"] / r["v"] == pytest.approx(1.02, abs=0.04)
@@ -487,7 +490,7 @@ def test_the_papers_rotor_does_not_see_the_yaw_rate(params):
     """Why `paper` has rotor_yaw_rate = 0 (not physics): the yaw-rate column of every printed
     appendix A_p row (config/paper/appendix_A_yaw_rate.yaml) is at most 7.9e-3 (40 kt, the sine
     flap rows) and ~1e-7 in the u, w and q rows; with the blades turning with the fuselage yaw
-    rate (physics) ours reaches 0.24 in the rotor rows and 3.3e-3 in the w row (the thrust
+    rate (physics) ours reaches 0.25 in the rotor rows and 3.3e-3 in the w row (the thrust
     change of Omega + r), 30 times the paper's largest.  With the paper's rotor ours is at most
     2e-3.  Table 1 with the yaw rate (the same calibration): 9 of 10, the 80 kt spiral missed
     (-0.042 against -0.028)."""
@@ -523,15 +526,15 @@ def test_the_hub_takes_one_blades_lag_reaction_as_the_papers_yaw_trim_shows(para
     """Why `paper` has lag_reaction_blades = 1 and lag_profile_drag = 0 (not physics).
 
     With the free-body hub of physics the airframe's yaw moment is the whole rotor torque (32 kN
-    m in hover) and the tail gain fitted to the printed theta_T is 38.7 kN/rad; then the printed
+    m in hover) and the tail gain fitted to the printed theta_T is 38.9 kN/rad; then the printed
     lateral trims (phi_A, beta_s, theta_c), which balance a side force of only ~0.7 kN, and the
     80 kt theta_T are missed (7 of the 24 eq. 25 entries), the B_p theta_T column is 0.20 of ours,
-    and the zeta_0 80 kt / hover ratio is 0.78 (printed 0.715).  With the hub taking one blade's
+    and the zeta_0 80 kt / hover ratio is 0.79 (printed 0.715).  With the hub taking one blade's
     lag-hinge reaction (K_zeta zeta_0 without the sum over the blades, a multiblade slip) and the
     lag rows without the profile drag (delta_0 = 0.008, a term an ordering scheme would drop),
     the yaw moment is the induced torque / 4 (6.6 kN m), K_T is 7.8 kN/rad, all 24 entries are
     met with phi_A, beta_s and the 80 kt theta_c out of the fit, and two printed numbers nobody
-    fitted come out: the B_p theta_T column (v and r rows 0.97 and 1.03 of ours) and the zeta_0
+    fitted come out: the B_p theta_T column (v and r rows 0.97 and 1.02 of ours) and the zeta_0
     ratio (0.72).
     Table 1: 10 of 10 met (the free body, stage 2 refitted, 6 of 10).
     Cost of the slip, pinned: below the 40 kt trim (theta_T 0.10, theta_T >= 0 in the paper's
@@ -565,7 +568,7 @@ def test_the_hub_takes_one_blades_lag_reaction_as_the_papers_yaw_trim_shows(para
         return trim.trim(p, "level:80kt").x_trim[i] / trim.trim(p, "hover").x_trim[i]
 
     assert zeta_ratio(params) == pytest.approx(0.72, abs=0.01)
-    assert zeta_ratio(free) == pytest.approx(0.78, abs=0.01)
+    assert zeta_ratio(free) == pytest.approx(0.79, abs=0.01)
     m = mode_comparison(free, requirements=False)
     assert sum(e["ok"] for d in m.values() for e in d["vs_ours_frozen_inflow"]) == 6
     for p, want in ((params, 7.1e3), (free, 34.5e3)):
@@ -578,7 +581,7 @@ def test_b_airframe_rows_direct_moments_and_the_hub_lever(params):
     the paper's direct cyclic hub forces match ours (u/theta_c, v/theta_s within 17 %) at 1 kt
     and 40 kt.  The direct roll and pitch accelerations (p/theta_s, q/theta_c) are those forces
     at the hub lever.  With the fitted lever (1.02 m) the paper's are 1.7 and 1.8 x ours in
-    hover and 1.09 and 1.39 x at 40 kt; with Padfield's 2.157 m they were 0.86 and 0.88 in hover
+    hover and 1.09 and 1.39 x at 40 kt; with Padfield's 2.157 m they were 0.87 and 0.88 in hover
     and 0.55 and 0.68 at 40 kt.  So in hover these rows, too, prefer Padfield's lever, and at
     40 kt the fitted one (test_table1_asks_for_the_fitted_hub_lever); but the direct moments are
     a small residual of cancelling blade loads (the coned lift's in-plane part against the flap

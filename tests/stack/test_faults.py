@@ -139,7 +139,11 @@ def test_sigint_to_the_launcher_leaves_a_complete_recording(
     stats = json.loads((out / "plant_stats.json").read_text())
     assert not stats["finished"] and stats["mode"] == "realtime"
     counts = _check_recording(out / "bag", _published(stats), complete=True)
-    assert counts["/heli/measurement"] - counts["/heli/command"] in (0, 1)
+    # the commands are a gap-free prefix of the ticks (above); at SIGINT the MPC may not answer
+    # the last measurements in flight: at 135 ticks per second (7.4 ms) that is up to two, as
+    # its measurement-to-command latency reaches 11.5 ms on this 2-core machine (make demo's
+    # max; one run in about eight here had two)
+    assert counts["/heli/measurement"] - counts["/heli/command"] in (0, 1, 2)
     # ... and the file was closed properly: metadata.yaml counts match what rosbags read
     recorded = summary["recording"]["topics"]
     assert recorded == {t: n for t, n in counts.items()}, (recorded, counts)

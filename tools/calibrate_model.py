@@ -356,10 +356,13 @@ def fit_modes(base, column: str, max_nfev: int):
     return fit.to_params(sol.x), r0, sol
 
 
+#: the hub height's bounds in stages 2b and 4: the lever of the rotor forces about the cg,
+#: searched from about a quarter of Padfield's 2.157 m (model_data.md, grade C) up to +10 %
+HUB_LEVER = (0.5, 2.4)
 #: stage 4 (--joint): bounds of every value that is unpublished (grade "-") or only graded C/D
 JOINT_FIT = {
     "hinge_offset": (0.0, 0.4),  # e/R <= 0.053; 0 is Padfield's centre-spring rotor
-    "hub_height": (0.5, 2.4),  # model_data.md 2.157 / 2.186 (C); as stage 2b (TABLE1_FIT)
+    "hub_height": HUB_LEVER,  # model_data.md 2.157 / 2.186 (C)
     "hub_x": (-0.5, 0.5),
     "lag_spring": (1e3, 2e6),
     "lag_damper": (1e3, 1e4),  # about 6-50 % of critical for the lag mode
@@ -529,13 +532,12 @@ def fit_joint(
 #: and the fuselage reference line (FUSELAGE_LINE); and the hub height, the lever of the rotor
 #: forces about the cg, which the paper does not print: Table 1 asks for about 0.7 of the roll
 #: damping and dihedral our rotor gives at Padfield's 2.157 m (model_data.md, grade C;
-#: `padfield` keeps it), and the lever is where they are made (bounds: searched from about a
-#: quarter of the published height up to +10 %)
+#: `padfield` keeps it), and the lever is where they are made (HUB_LEVER)
 TABLE1_FIT = {
     "fuselage_cd_pressure": (0.1, 1.2),
     "fin_area": (0.5, 4.0),
     **FUSELAGE_LINE,
-    "hub_height": (0.5, 2.4),
+    "hub_height": HUB_LEVER,
 }
 #: refitted with TABLE1_FIT in stage 2b, so that the trims hold: stage 2's values but the outer
 #: bending spring, which stays stage 2's fit to the printed bending (freed here it moves to 2.5e5
